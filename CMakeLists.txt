@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.25)
+project(glint VERSION 0.1.0 DESCRIPTION "GPU wave simulation and Toksvig specular for Vulkan engines" LANGUAGES C CXX)
+
+set(GLINT_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(GLINT_BUILD_TESTS "Build glint's tests" ${GLINT_TOP_LEVEL})
+option(GLINT_BUILD_EXAMPLES "Build glint's examples and command-line tools" ${GLINT_TOP_LEVEL})
+option(GLINT_INSTALL "Generate glint's install rules" ${GLINT_TOP_LEVEL})
+option(GLINT_BUILD_IO "Build glint::io (OpenImageIO image files)" ON)
+option(GLINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+if(GLINT_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Vulkan headers only: the library never links the loader. glslangValidator and spirv-val compile
+# and check the embedded shaders.
+find_package(Vulkan 1.3 REQUIRED COMPONENTS glslangValidator)
+find_program(GLINT_SPIRV_VAL spirv-val REQUIRED)
+find_package(glm REQUIRED)
+
+include(GlintShaders)
+add_subdirectory(shaders)
+add_subdirectory(lib)
+
+if(GLINT_BUILD_IO)
+  add_subdirectory(lib/io)
+endif()
+
+if(GLINT_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(GLINT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(GLINT_INSTALL)
+  include(GlintInstall)
+endif()

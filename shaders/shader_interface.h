@@ -1,0 +1,28 @@
+// Constants and push-constant layouts shared by glint's C++ and its GLSL, so the two cannot drift.
+// Included by C++ (inside namespace glint::gpu) and by GLSL (GL_GOOGLE_include_directive).
+// Only scalars (float, int, uint) in push-constant structs: they have the same layout on both sides.
+#ifndef GLINT_SHADER_INTERFACE_H
+#define GLINT_SHADER_INTERFACE_H
+
+#ifdef __cplusplus
+#include <cstdint>
+namespace glint::gpu {
+using uint = uint32_t;
+#define GLINT_CONST inline constexpr
+#else
+#define GLINT_CONST const
+#endif
+
+// ---- self test (a compute pipeline that writes a known pattern; used by the foundation tests) ----
+GLINT_CONST uint kSelfTestGroupSize = 8;
+struct SelfTestConstants {
+  uint width;
+  uint height;
+  float scale;
+  float offset;
+};
+
+#ifdef __cplusplus
+}  // namespace glint::gpu
+#endif
+#endif

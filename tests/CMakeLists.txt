@@ -1,0 +1,57 @@
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# Every test runs on lavapipe with two llvmpipe threads (unless GLINT_DEVICE picks another device).
+set(GLINT_TEST_ENVIRONMENT LP_NUM_THREADS=2)
+
+find_path(GLINT_VOLK_SOURCE_DIR volk.c PATHS /usr/include REQUIRED)
+
+# The core tests, built as engines build the core: no exceptions, no RTTI, VK_NO_PROTOTYPES.
+add_executable(glint-tests
+  main.cpp
+  gpu.cpp
+  self_test_kernel.cpp
+  test_context.cpp
+  test_volk_host.cpp
+  ${GLINT_VOLK_SOURCE_DIR}/volk.c
+)
+target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})
+target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
+target_compile_definitions(glint-tests PRIVATE VK_NO_PROTOTYPES CATCH_CONFIG_DISABLE_EXCEPTIONS
+                                               GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+target_compile_options(glint-tests PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -Wall -Wextra -Wno-missing-field-initializers>)
+catch_discover_tests(glint-tests PROPERTIES ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" LABELS core)
+
+if(TARGET glint::io)
+  # glint::io and the tools parse files and arguments with libraries that use exceptions.
+  add_executable(glint-io-tests
+    main.cpp
+    gpu.cpp
+    test_io.cpp
+  )
+  target_link_libraries(glint-io-tests PRIVATE glint::glint glint::io Catch2::Catch2)
+  target_include_directories(glint-io-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
+  target_compile_definitions(glint-io-tests PRIVATE GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data"
+                                                    GLINT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
+  catch_discover_tests(glint-io-tests PROPERTIES ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" LABELS io)
+endif()
+
+# A consumer project links glint, once through the installed package and once with add_subdirectory.
+set(GLINT_CONSUMER_DIR ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+add_test(NAME install.package
+  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${GLINT_CONSUMER_DIR}/prefix)
+set_tests_properties(install.package PROPERTIES FIXTURES_SETUP glint_installed LABELS consumer)
+add_test(NAME consumer.find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBINARY_DIR=${GLINT_CONSUMER_DIR}/find_package
+    -DPREFIX=${GLINT_CONSUMER_DIR}/prefix -DMODE=find_package -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(consumer.find_package PROPERTIES FIXTURES_REQUIRED glint_installed LABELS consumer
+                     ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+add_test(NAME consumer.add_subdirectory
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBINARY_DIR=${GLINT_CONSUMER_DIR}/add_subdirectory
+    -DGLINT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DMODE=add_subdirectory -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")

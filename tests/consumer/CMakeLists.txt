@@ -1,0 +1,13 @@
+# A tiny engine-side project that links glint: through the installed package (find_package) or as a
+# subproject (add_subdirectory), chosen by GLINT_CONSUMER_MODE.
+cmake_minimum_required(VERSION 3.25)
+project(glint_consumer LANGUAGES C CXX)
+
+if(GLINT_CONSUMER_MODE STREQUAL "add_subdirectory")
+  add_subdirectory(${GLINT_SOURCE_DIR} glint)
+else()
+  find_package(glint CONFIG REQUIRED)
+endif()
+
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE glint::glint)

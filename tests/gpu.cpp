@@ -1,0 +1,58 @@
+#include "gpu.h"
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+
+namespace glint::test {
+
+namespace {
+
+std::atomic<uint32_t> g_total{0};
+
+void onValidation(MessageSeverity severity, const char* message, void*) {
+  g_total.fetch_add(1);
+  std::fprintf(stderr, "validation %s: %s\n", severity == MessageSeverity::error ? "error" : "warning", message);
+}
+
+std::optional<HeadlessDevice>& storage() {
+  static std::optional<HeadlessDevice> instance;
+  return instance;
+}
+
+}  // namespace
+
+HeadlessDevice& device() {
+  std::optional<HeadlessDevice>& held = storage();
+  if (!held) {
+    HeadlessDesc desc;
+    desc.validation = true;
+    desc.synchronizationValidation = true;
+    desc.validationCallback = &onValidation;
+    Result<HeadlessDevice> created = HeadlessDevice::create(desc);
+    if (!created) {
+      std::fprintf(stderr, "cannot create the test device: %s\n", created.message().c_str());
+      std::abort();
+    }
+    held.emplace(std::move(created).value());
+  }
+  return *held;
+}
+
+Context& context() { return device().context(); }
+
+uint32_t totalValidationMessages() { return g_total.load(); }
+
+GpuTest::GpuTest() { device().resetValidationMessageCount(); }
+
+GpuTest::~GpuTest() {
+  INFO("last validation message: " << device().lastValidationMessage());
+  CHECK(device().validationMessageCount() == 0);
+}
+
+// Destroys the device before static destruction ends, so the layer can report leaks while it still
+// can; called by the test main after the run.
+void shutdown() { storage().reset(); }
+
+}  // namespace glint::test

@@ -1,0 +1,43 @@
+// The device every GPU test uses: lavapipe (unless GLINT_DEVICE says otherwise), created on first use,
+// once per test process, with the validation layer and synchronization validation on.
+//
+// Every test that touches the GPU declares a GpuTest at its top: when the test ends it fails the test
+// if any validation warning or error was reported during it. The test main also fails the whole run
+// if a message arrived outside such a scope.
+#pragma once
+
+#include <glint/headless.h>
+
+#include <catch2/catch.hpp>
+
+namespace glint::test {
+
+HeadlessDevice& device();
+Context& context();
+
+// Total validation messages seen by this process, including before the last reset.
+uint32_t totalValidationMessages();
+
+class GpuTest {
+ public:
+  GpuTest();
+  ~GpuTest();
+  GpuTest(const GpuTest&) = delete;
+  GpuTest& operator=(const GpuTest&) = delete;
+};
+
+}  // namespace glint::test
+
+// Asserts that a Status or Result succeeded, printing its message when it did not.
+#define GLINT_REQUIRE_OK(expr)                      \
+  do {                                              \
+    const auto& glint_status_ = (expr);             \
+    INFO(glint_status_message(glint_status_));      \
+    REQUIRE(glint_status_.ok());                    \
+  } while (0)
+
+inline const std::string& glint_status_message(const glint::Status& s) { return s.message(); }
+template <class T>
+const std::string& glint_status_message(const glint::Result<T>& r) {
+  return r.message();
+}
