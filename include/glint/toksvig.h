@@ -1,0 +1,69 @@
+// glint/toksvig.h: the Toksvig formulas and the conventions every part of glint uses for them.
+//
+// These plain functions are the single C++ statement of the math; shaders/include/glint/toksvig.glsl
+// states the same functions with the same names in GLSL, and tests hold the two together.
+//
+// Conventions:
+// - Na is the average of unit normals (a mip texel of a normal map averaged WITHOUT renormalizing).
+//   r = |Na| in [0, 1]: 1 where the normals agree, smaller where they disagree.
+// - Toksvig variance: sigma2 = (1 - r) / r (infinite at r = 0).
+// - Blinn-Phong exponent s > 0. Toksvig factor ft = 1 / (1 + s * sigma2) = r / (r + s (1 - r)), computed
+//   in the second form so r = 0 gives ft = 0 without a division by zero. r is clamped to [0, 1] first, so
+//   ft <= 1 (8-bit decoded normals can be a little longer than 1: REFERENCE 2.3).
+// - Filtered specular: spec = ft * (max(Na.H, 0) / r)^(ft * s); 0 when r = 0. Not energy-normalized;
+//   multiply by blinnPhongNormalization(ft * s) / blinnPhongNormalization(s) = (1 + ft s)/(1 + s) when the
+//   lobe must keep its normalized energy (ft alone is that ratio's large-s limit).
+// - GGX: alpha is the GGX roughness parameter (the alpha in D = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2),
+//   i.e. "perceptual roughness" squared). The Toksvig form adds the variance to alpha^2:
+//   alpha'^2 = alpha^2 + 2 sigma2, clamped to 1. Equivalent Blinn-Phong exponent: s = 2 / alpha^2 - 2.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+namespace glint::toksvig {
+
+inline float clampLength(float r) { return std::clamp(r, 0.0f, 1.0f); }
+
+// sigma2 = (1 - r) / r; +infinity at r = 0.
+inline float variance(float r) {
+  r = clampLength(r);
+  return r > 0.0f ? (1.0f - r) / r : INFINITY;
+}
+
+// ft = 1 / (1 + s sigma2), in [0, 1].
+inline float factor(float r, float s) {
+  r = clampLength(r);
+  return r / (r + s * (1.0f - r));
+}
+
+// ft * (max(Na.H, 0) / r)^(ft s): the Toksvig-filtered Blinn-Phong highlight.
+inline float specular(float nDotH, float r, float s) {
+  r = clampLength(r);
+  if (r <= 0.0f) return 0.0f;
+  const float ft = factor(r, s);
+  const float cosine = std::min(std::max(nDotH, 0.0f) / r, 1.0f);
+  return ft * std::pow(cosine, ft * s);
+}
+
+// The same highlight from the LUT's coordinates: x = Na.H, y = Na.Na (= r^2).
+inline float specularFromDots(float nDotH, float nDotN, float s) {
+  return specular(nDotH, std::sqrt(std::max(nDotN, 0.0f)), s);
+}
+
+// (s + 1): the factor that normalizes a Blinn-Phong lobe max(N.H, 0)^s up to the constant 1/(2 pi)
+// (the (s + 2)/(2 pi) and (s + 8)/(8 pi) variants differ only in constants).
+inline float blinnPhongNormalization(float s) { return s + 1.0f; }
+
+// Blinn-Phong exponent <-> GGX alpha (alpha^2 = 2 / (s + 2)).
+inline float exponentFromAlpha(float alpha) { return 2.0f / std::max(alpha * alpha, 1e-8f) - 2.0f; }
+inline float alphaFromExponent(float s) { return std::sqrt(2.0f / (s + 2.0f)); }
+
+// alpha'^2 = alpha^2 + 2 sigma2, clamped to 1: the GGX roughness that carries the normals' spread.
+inline float ggxAlphaSquared(float alpha, float r) {
+  const float sigma2 = variance(r);
+  return std::min(alpha * alpha + 2.0f * sigma2, 1.0f);
+}
+inline float ggxAlpha(float alpha, float r) { return std::sqrt(ggxAlphaSquared(alpha, r)); }
+
+}  // namespace glint::toksvig

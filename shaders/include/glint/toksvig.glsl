@@ -1,0 +1,40 @@
+// glint/toksvig.glsl: Toksvig-filtered specular for engines' shaders.
+// The same functions, names and conventions as include/glint/toksvig.h (read its header comment):
+// r = |Na| of an average of unit normals (not renormalized), sigma2 = (1 - r) / r, Blinn-Phong exponent
+// s > 0, ft = r / (r + s (1 - r)), spec = ft * (max(Na.H, 0) / r)^(ft s), GGX alpha'^2 = alpha^2 + 2 sigma2.
+#ifndef GLINT_TOKSVIG_GLSL
+#define GLINT_TOKSVIG_GLSL
+
+float toksvigVariance(float r) {
+  r = clamp(r, 0.0, 1.0);
+  return r > 0.0 ? (1.0 - r) / r : 1.0 / 0.0;
+}
+
+float toksvigFactor(float r, float s) {
+  r = clamp(r, 0.0, 1.0);
+  return r / (r + s * (1.0 - r));
+}
+
+// The analytic path: one pow, one division. na is the filtered (unnormalized) normal, h the half vector.
+float toksvigSpecular(float nDotH, float r, float s) {
+  r = clamp(r, 0.0, 1.0);
+  if (r <= 0.0) return 0.0;
+  float ft = toksvigFactor(r, s);
+  float cosine = min(max(nDotH, 0.0) / r, 1.0);
+  return ft * pow(cosine, ft * s);
+}
+
+float toksvigSpecular(vec3 na, vec3 h, float s) { return toksvigSpecular(dot(na, h), length(na), s); }
+
+float toksvigExponentFromAlpha(float alpha) { return 2.0 / max(alpha * alpha, 1e-8) - 2.0; }
+float toksvigAlphaFromExponent(float s) { return sqrt(2.0 / (s + 2.0)); }
+
+// GGX alpha'^2 = alpha^2 + 2 sigma2, clamped to 1 (alpha = perceptual roughness squared).
+float toksvigGgxAlphaSquared(float alpha, float r) {
+  r = clamp(r, 0.0, 1.0);
+  if (r <= 0.0) return 1.0;
+  return min(alpha * alpha + 2.0 * (1.0 - r) / r, 1.0);
+}
+float toksvigGgxAlpha(float alpha, float r) { return sqrt(toksvigGgxAlphaSquared(alpha, r)); }
+
+#endif
