@@ -7,7 +7,7 @@
 
 float toksvigVariance(float r) {
   r = clamp(r, 0.0, 1.0);
-  return r > 0.0 ? (1.0 - r) / r : 1.0 / 0.0;
+  return r > 0.0 ? (1.0 - r) / r : uintBitsToFloat(0x7f800000u);  // +infinity
 }
 
 float toksvigFactor(float r, float s) {
