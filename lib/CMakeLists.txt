@@ -1,6 +1,7 @@
 # glint::glint, the core: Vulkan headers and GLM, never the loader, never OpenImageIO.
 add_library(glint STATIC
   context.cpp
+  grid_mesh.cpp
   headless.cpp
   pipelines.cpp
   resources.cpp
