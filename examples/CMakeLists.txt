@@ -3,3 +3,49 @@ find_package(CLI11 CONFIG REQUIRED)
 
 add_executable(glint-info glint_info.cpp)
 target_link_libraries(glint-info PRIVATE glint::glint CLI11::CLI11)
+
+# The pond water demo: glint-water (headless) and glint-water-viewer (a window). The pond library is
+# the engine side of the demo: scene, simulation set-up, renderer, GPU timers.
+find_package(Vulkan REQUIRED)
+glint_embed_shaders(
+  TARGET pond_shaders
+  NAMESPACE glint::spirv
+  INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/water/shaders ${PROJECT_SOURCE_DIR}/shaders/include
+  SOURCES
+    water/shaders/sky.vert water/shaders/sky.frag
+    water/shaders/terrain.vert water/shaders/terrain.frag
+    water/shaders/caustics.vert water/shaders/caustics.frag
+    water/shaders/water.vert water/shaders/water.frag
+    water/shaders/boat.vert water/shaders/boat.frag
+)
+add_library(pond STATIC
+  water/frame_timer.cpp
+  water/gpu_objects.cpp
+  water/pond_renderer.cpp
+  water/pond_scene.cpp
+  water/pond_simulation.cpp
+)
+target_link_libraries(pond PUBLIC glint::glint Vulkan::Vulkan PRIVATE pond_shaders)
+target_include_directories(pond PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(pond PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE)
+target_compile_options(pond PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+
+add_executable(glint-water glint_water.cpp)
+target_link_libraries(glint-water PRIVATE pond glint::io CLI11::CLI11)
+
+# The viewer needs a window (GLFW) and Dear ImGui, whose GLFW and Vulkan backends Debian ships as
+# sources beside the library.
+find_package(glfw3 3.3 QUIET)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ImGui QUIET IMPORTED_TARGET imgui)
+set(GLINT_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH "Dear ImGui backend sources")
+if(glfw3_FOUND AND ImGui_FOUND AND EXISTS ${GLINT_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+  add_library(pond_imgui STATIC ${GLINT_IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${GLINT_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+  target_link_libraries(pond_imgui PUBLIC PkgConfig::ImGui glfw Vulkan::Vulkan)
+  target_include_directories(pond_imgui PUBLIC /usr/include/imgui /usr/include/imgui/backends)
+  add_executable(glint-water-viewer glint_water_viewer.cpp)
+  target_link_libraries(glint-water-viewer PRIVATE pond pond_imgui CLI11::CLI11)
+  set(GLINT_HAVE_VIEWER ON PARENT_SCOPE)
+else()
+  message(STATUS "glint-water-viewer not built: needs GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)")
+endif()

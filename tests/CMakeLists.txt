@@ -56,3 +56,21 @@ add_test(NAME consumer.add_subdirectory
     -DGLINT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DMODE=add_subdirectory -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+
+# The water demo, checked the way a person would look at it (label `water`).
+if(TARGET glint-water)
+  add_executable(water-check water_check.cpp)
+  target_link_libraries(water-check PRIVATE pond glint::io CLI11::CLI11)
+  add_test(NAME water.frames_and_wake
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/water/water_frames_test.sh $<TARGET_FILE:glint-water>
+            $<TARGET_FILE:water-check> ${CMAKE_CURRENT_BINARY_DIR}/output/water)
+  set_tests_properties(water.frames_and_wake PROPERTIES LABELS water ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+  if(TARGET glint-water-viewer)
+    find_program(GLINT_XVFB Xvfb REQUIRED)
+    find_program(GLINT_XWD xwd REQUIRED)
+    add_test(NAME water.viewer_window
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/water/viewer_test.sh $<TARGET_FILE:glint-water-viewer>
+              $<TARGET_FILE:water-check> ${CMAKE_CURRENT_BINARY_DIR}/output/viewer)
+    set_tests_properties(water.viewer_window PROPERTIES LABELS water ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+  endif()
+endif()
