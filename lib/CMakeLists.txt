@@ -3,8 +3,10 @@ add_library(glint STATIC
   context.cpp
   headless.cpp
   pipelines.cpp
+  reference_wave.cpp
   resources.cpp
   vulkan_functions.cpp
+  wave_sim.cpp
 )
 add_library(glint::glint ALIAS glint)
 set_target_properties(glint PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME glint)

@@ -5,4 +5,15 @@ glint_embed_shaders(
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES
     self_test.comp
+    wave_step.comp
+    wave_disturb.comp
+    wave_disturb_blend_r16f.comp
+    wave_disturb_blend_rgba16f.comp
+    wave_publish.comp
+    # Test-only: they check shaders/include/glint/water_surface.glsl in the compute and vertex stages.
+    test_water_surface_probe.comp
+    test_water_plane.vert
+    test_water_plane.frag
+    test_blend_splat.vert
+    test_blend_splat.frag
 )

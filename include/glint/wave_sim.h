@@ -1,0 +1,221 @@
+// glint/wave_sim.h: height-field water on the GPU, read by the engine's vertex stage.
+//
+// WaveSim integrates the 2D wave equation with the Verlet rule of REFERENCE.md 1.1 (damping applied to
+// the velocity after the acceleration) in compute shaders over two R32F storage images, h and h_prev,
+// where each step's h_new overwrites h_prev. After the steps of a frame it publishes the surface into
+// one RGBA16F texture that stays the same VkImage, view and sampler for the object's whole life, so the
+// engine binds it once. Nothing is read back to the host in the frame loop. The CPU reference of every
+// rule here is glint/reference/wave.h; grid and coordinate conventions are in glint/wave_types.h.
+//
+// Frame loop (frames in flight = F, WaveSimDesc::framesInFlight):
+//   sim.addDrop({...});                  // any time: queued on the host
+//   sim.setBody(0, boatPose);            // any time: the pose this frame
+//   uint32_t steps = sim.record(cmd, frameSeconds);  // before the render pass that samples the surface
+//   ... draw the water plane with sim.surface().view / sampler in the vertex stage ...
+// Every record() (and recordSteps()) is one frame: it uses per-frame slot (frame index % F), so the
+// engine must have waited for the command buffer of the record F calls earlier before calling it
+// again, as it does for its own per-frame resources. All command buffers run on one queue (or the
+// engine orders them with semaphores).
+//
+// What record() does, in order, all in the engine's command buffer and outside a render pass:
+//   1. the first time: clears both height images, the obstacle mask and the blend image;
+//   2. uploads what setState() and setObstacles() queued;
+//   3. lands the disturbances (one dispatch over the rectangle they touch, or the whole grid when the
+//      blend image or a new mask is involved): queued drops, moved bodies, the blend image (added, then
+//      cleared); obstacle cells are held at 0;
+//   4. runs the steps, ONE dispatch each with a compute-to-compute barrier between them, whatever the
+//      boundary modes (an absorbing edge cell is computed by its inward neighbour's invocation);
+//   5. publishes the surface (when anything changed) and leaves it in WaveSimDesc::publishedState;
+//   6. copies the non-finite counter into this frame's slot of a host-visible ring.
+// It clobbers the compute pipeline binding, compute descriptor set 0 and the compute push constants.
+//
+// Published encoding, chosen so that one bilinear fetch in the vertex stage gives everything:
+//   r = h, g = dh/dx, b = dh/dy (height units per CELL, central differences), a = h - h_prev.
+// Slopes rather than a normal because slopes filter linearly (a bilinear fetch of slopes is the slope
+// of the filtered surface, where filtered normals shorten and must be renormalized), and because a
+// normal depends on the world scale and the height scale the engine draws with, which the simulation
+// does not know: glint/water_surface.glsl (shaders/include, installed) turns slopes into the normal
+// for the engine's scale in one normalize. RGBA16F is the one float format whose storage, linear
+// filtering and blending are all guaranteed; fp16 keeps about 3 significant digits of each value.
+#pragma once
+
+#include <glint/context.h>
+#include <glint/image_state.h>
+#include <glint/status.h>
+#include <glint/wave_types.h>
+
+#include <cstdint>
+#include <memory>
+#include <span>
+
+namespace glint {
+
+struct WaveSimDesc {
+  // Grid size in cells, each from 2 to the device's maxImageDimension2D; any size, not only squares
+  // or powers of two.
+  uint32_t width = 128;
+  uint32_t height = 128;
+
+  // Physics. Either k directly (courantSquared > 0: k = (c dt / dx)^2 per step, 0 < k <= 1/2), or
+  // derived from waveSpeed, cellSize and stepRate (courantSquared = 0). k above 1/2 is unstable and an
+  // error (unless raiseStepRateForStability), and the message says what the largest allowed values are.
+  float courantSquared = 0.0f;
+  float cellSize = 0.05f;        // metres per cell (dx), > 0
+  float waveSpeed = 1.0f;        // metres per second (c), >= 0
+  float dampingPerSecond = 0.0f; // gamma >= 0: each step multiplies the velocity by exp(-gamma dt)
+
+  // Time: steps run at a fixed rate from an accumulator of frame time, at most maxStepsPerFrame per
+  // record() (the rest of a long frame is dropped, so a hitch slows the water instead of spiralling;
+  // the context's message callback hears about it once).
+  float stepRate = 60.0f;          // steps per second (dt = 1 / stepRate), > 0
+  uint32_t maxStepsPerFrame = 8;   // 1..1024
+  // When k derived from physics exceeds 1/2: multiply stepRate by the smallest integer that brings
+  // k to at most 0.49 (kSafeCourantSquared) instead of failing. WaveSim::stepRate() tells the result.
+  bool raiseStepRateForStability = false;
+
+  // Boundaries, per edge. Periodic must be set on both edges of an axis; absorbing needs >= 3 cells
+  // across its axis; sponge bands (spongeWidth cells) must fit in the grid.
+  WaveEdges edges;
+  uint32_t spongeWidth = 12;       // >= 1
+  float spongeStrength = 0.1f;     // (0, 1]: sigma at the outermost cell is 1 - spongeStrength
+
+  // Disturbances queued per frame.
+  uint32_t maxDropsPerFrame = 64;  // 0..65536: addDrop fails beyond this many before a record
+  uint32_t maxBodies = 4;          // 0..256 body slots for setBody
+  // The blending path: VK_FORMAT_UNDEFINED (none), VK_FORMAT_R16_SFLOAT or VK_FORMAT_R16G16B16A16_SFLOAT.
+  // See blendTarget().
+  VkFormat blendFormat = VK_FORMAT_UNDEFINED;
+
+  // The state record() leaves the published surface in: the layout and the stages and accesses of
+  // the engine's reads of it. The layout must be SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or GENERAL.
+  ImageState publishedState = kSampledByVertexAndFragment;
+  // Per-frame host data (drops, bodies, uploads, the counter read-back) is ringed over this many
+  // frames: 1..8.
+  uint32_t framesInFlight = 2;
+};
+
+// The published surface: the same handles for the object's whole life. Its contents are defined once
+// a command buffer holding the first record() has run; after each record() it is in `state`.
+struct WaveSurface {
+  VkImage image = VK_NULL_HANDLE;
+  VkImageView view = VK_NULL_HANDLE;  // 2D, the one level
+  VkSampler sampler = VK_NULL_HANDLE; // bilinear, no mips; repeats along an axis that is periodic at both
+                                      // edges, clamps to the edge otherwise
+  VkFormat format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  uint32_t width = 0, height = 0;     // the grid's size: texel (x, y) is cell (x, y)
+  ImageState state;                   // WaveSimDesc::publishedState
+};
+
+// The blend image (WaveSimDesc::blendFormat): the engine draws into it with additive blending between
+// frames (e.g. splashes, wakes from particles), and the next record() adds its red channel, in height
+// units, into the water (as a displacement, like every disturbance) and clears it to 0. Other channels
+// are ignored. Cells under obstacles discard what was drawn there.
+// Hand-out: from the first record() on, the image is cleared and in `state` (COLOR_ATTACHMENT_OPTIMAL,
+// last written by the COLOR_ATTACHMENT_OUTPUT stage), ready for vkCmdBeginRendering with
+// loadOp = LOAD and blending ONE + ONE. Hand-back: the engine leaves it in the same layout when it
+// calls record() again, its writes done in the color attachment output stage (record waits for them).
+// Do not draw into it before the first record(). Usage: color attachment, storage, transfer dst.
+struct WaveBlendTarget {
+  VkImage image = VK_NULL_HANDLE;     // VK_NULL_HANDLE when WaveSimDesc::blendFormat is UNDEFINED
+  VkImageView view = VK_NULL_HANDLE;
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  uint32_t width = 0, height = 0;
+  ImageState state;
+};
+
+// The simulation state itself, for tools and tests (e.g. glint-wave reads the final height): R32F,
+// `current` holds h and `previous` h_prev. Valid until the next record(), which may swap them. After a
+// record() both are in `state` (GENERAL, last touched by compute shader storage access); whoever reads
+// them must leave them in that state. Never read in a frame loop: that is a GPU-to-host stall.
+struct WaveStateImages {
+  VkImage current = VK_NULL_HANDLE;
+  VkImage previous = VK_NULL_HANDLE;
+  VkFormat format = VK_FORMAT_R32_SFLOAT;
+  uint32_t width = 0, height = 0;
+  ImageState state;
+};
+
+// An engine image to copy the obstacle mask from (recordObstacleCopy): one-byte texels
+// (VK_FORMAT_R8_UNORM, R8_UINT, R8_SNORM, R8_SINT or R8_SRGB), the grid's size, created with
+// VK_IMAGE_USAGE_TRANSFER_SRC_BIT; a non-zero byte marks an obstacle.
+struct WaveObstacleImage {
+  VkImage image = VK_NULL_HANDLE;
+  VkFormat format = VK_FORMAT_R8_UNORM;
+  uint32_t width = 0, height = 0;
+  uint32_t mipLevel = 0, arrayLayer = 0;
+  ImageState state;  // its state now; recordObstacleCopy leaves it in this state again
+};
+
+class WaveSim {
+ public:
+  // Validates the whole description (errors name the field and value; k over the bound states the
+  // numbers and the largest allowed values) and the device's format support before allocating
+  // anything; on any failure nothing is left allocated. Records nothing: the state is zero (flat
+  // water at rest) from the first record() on.
+  static Result<WaveSim> create(Context& context, const WaveSimDesc& desc);
+
+  WaveSim(WaveSim&&) noexcept;
+  WaveSim& operator=(WaveSim&&) noexcept;
+  WaveSim(const WaveSim&) = delete;
+  WaveSim& operator=(const WaveSim&) = delete;
+  ~WaveSim();  // the engine destroys it once the GPU is done with every command buffer it recorded into
+
+  // One frame: adds frameSeconds to the accumulator and records as many fixed steps as it holds, at
+  // most maxStepsPerFrame (see the header comment for everything it records). A negative or
+  // non-finite frameSeconds counts as 0. Returns the number of steps recorded (possibly 0: the
+  // disturbances and the publish still happen).
+  uint32_t record(VkCommandBuffer cmd, double frameSeconds);
+  // One frame of exactly `steps` steps, for tools and tests: no accumulator, no cap (a long run is
+  // best split over several command buffers). Same per-frame slot rule as record().
+  void recordSteps(VkCommandBuffer cmd, uint32_t steps);
+
+  // A drop, landing at the next record(). Errors: a non-finite field, radius <= 0, a centre outside the
+  // grid ([0, width] x [0, height]), or more than maxDropsPerFrame drops queued.
+  Status addDrop(const WaveDrop& drop);
+  // Sets the pose of body `index` (< maxBodies) for the next record(). Its first pose only places it;
+  // each record() after a pose change lands the volume-conserving displacement (see WaveBody).
+  // Errors: an index out of range, a non-finite field, half sizes <= 0, a centre outside the grid.
+  Status setBody(uint32_t index, const WaveBody& body);
+  Status removeBody(uint32_t index);  // forgets the body; the water keeps what it did
+
+  // Replaces the whole state at the next record() (previousHeight empty: at rest, h_prev = h).
+  // width * height values each, row-major, finite. Host memory for the upload (F slots) is allocated
+  // at the first call; it may fail with outOfMemory.
+  Status setState(std::span<const float> height, std::span<const float> previousHeight = {});
+
+  // The obstacle mask (rocks, shore): width * height bytes, row-major, non-zero = obstacle. Obstacle
+  // cells are held at 0 from the next record() on; the water around them sees a fixed wall. Like
+  // setState, allocates its upload ring at the first call.
+  Status setObstacles(std::span<const uint8_t> mask);
+  void clearObstacles();  // from the next record() on
+  // Records a copy of the mask from an engine image into `cmd` now (outside a render pass); it takes
+  // effect at the next record(), which must come later in submission order. Clobbers nothing.
+  Status recordObstacleCopy(VkCommandBuffer cmd, const WaveObstacleImage& source);
+
+  const WaveSurface& surface() const;
+  WaveBlendTarget blendTarget() const;
+  WaveStateImages stateImages() const;
+
+  // Cells found not finite (NaN or infinite) and reset to 0 since create, counted on the GPU; each bad
+  // value is counted once, in the step that meets it. nonFiniteCells() is as of the frame recorded
+  // framesInFlight record() calls ago (complete by the frames-in-flight rule, so this reads host
+  // memory without a stall). nonFiniteCellsWhenIdle() is as of the latest record(): call it only when
+  // that command buffer has completed (e.g. after vkQueueWaitIdle in a tool or test).
+  uint32_t nonFiniteCells() const;
+  uint32_t nonFiniteCellsWhenIdle() const;
+
+  // The parameters in effect (after derivation and any automatic raise of the step rate).
+  float courantSquared() const;   // k per step
+  float dampingPerStep() const;   // d per step
+  double stepRate() const;        // steps per second
+  uint64_t stepsRecorded() const; // since create
+  uint64_t framesRecorded() const;
+
+  struct State;
+
+ private:
+  explicit WaveSim(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+}  // namespace glint

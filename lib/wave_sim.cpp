@@ -1,0 +1,1003 @@
+#include <glint/reference/wave.h>
+#include <glint/wave_sim.h>
+#include <glint_shaders/wave_disturb_blend_r16f_comp.spv.h>
+#include <glint_shaders/wave_disturb_blend_rgba16f_comp.spv.h>
+#include <glint_shaders/wave_disturb_comp.spv.h>
+#include <glint_shaders/wave_publish_comp.spv.h>
+#include <glint_shaders/wave_step_comp.spv.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "context_state.h"
+#include "pipelines.h"
+#include "resources.h"
+#include "shader_interface.h"
+#include "sync.h"
+
+namespace glint {
+
+static_assert(sizeof(gpu::WaveStepConstants) == 24);
+static_assert(sizeof(gpu::WaveDisturbConstants) == 32);
+static_assert(sizeof(gpu::WaveFootprintData) == 32);
+static_assert(uint32_t(WaveBoundary::reflective) == gpu::kWaveBoundaryReflective &&
+              uint32_t(WaveBoundary::fixed) == gpu::kWaveBoundaryFixed &&
+              uint32_t(WaveBoundary::periodic) == gpu::kWaveBoundaryPeriodic &&
+              uint32_t(WaveBoundary::absorbing) == gpu::kWaveBoundaryAbsorbing &&
+              uint32_t(WaveBoundary::sponge) == gpu::kWaveBoundarySponge);
+
+namespace {
+
+// The specialization constants every wave pass is built with (ids from shader_interface.h; a pass
+// ignores the ones it does not declare).
+struct WaveSpecialization {
+  uint32_t groupX = gpu::kWaveGroupSize;
+  uint32_t groupY = gpu::kWaveGroupSize;
+  int32_t width = 0;
+  int32_t height = 0;
+  uint32_t edgeXMin = 0, edgeXMax = 0, edgeYMin = 0, edgeYMax = 0;
+  int32_t spongeWidth = 1;
+  VkBool32 obstacles = VK_FALSE;
+};
+constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
+    {gpu::kWaveSpecGroupX, offsetof(WaveSpecialization, groupX), 4},
+    {gpu::kWaveSpecGroupY, offsetof(WaveSpecialization, groupY), 4},
+    {gpu::kWaveSpecWidth, offsetof(WaveSpecialization, width), 4},
+    {gpu::kWaveSpecHeight, offsetof(WaveSpecialization, height), 4},
+    {gpu::kWaveSpecEdgeXMin, offsetof(WaveSpecialization, edgeXMin), 4},
+    {gpu::kWaveSpecEdgeXMax, offsetof(WaveSpecialization, edgeXMax), 4},
+    {gpu::kWaveSpecEdgeYMin, offsetof(WaveSpecialization, edgeYMin), 4},
+    {gpu::kWaveSpecEdgeYMax, offsetof(WaveSpecialization, edgeYMax), 4},
+    {gpu::kWaveSpecSpongeWidth, offsetof(WaveSpecialization, spongeWidth), 4},
+    {gpu::kWaveSpecObstacles, offsetof(WaveSpecialization, obstacles), 4},
+};
+
+// Where the wave passes keep the height and mask images between passes and between frames.
+constexpr ImageState kComputeStorage{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                     VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
+constexpr ImageState kClearTarget{VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+                                  VK_ACCESS_2_TRANSFER_WRITE_BIT};
+constexpr ImageState kCopyTarget{VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                 VK_ACCESS_2_TRANSFER_WRITE_BIT};
+// A height or mask image between passes, as a source state: anything earlier (passes, uploads, copies
+// the engine or a tool made) that wrote it or read it.
+constexpr ImageState kAfterPasses{VK_IMAGE_LAYOUT_GENERAL,
+                                  VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+                                  VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT};
+constexpr ImageState kBlendHandOut{VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                   VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                   VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT};
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
+Status invalid(const std::string& message) { return Status::error(ErrorCode::invalidArgument, message); }
+
+bool isFiniteNumber(float value) { return std::isfinite(value); }
+
+// What create derives from a valid description.
+struct Derived {
+  float courantSquared = 0;
+  float dampingPerStep = 1;
+  double stepRate = 60;
+};
+
+Status checkEdges(const WaveSimDesc& desc) {
+  const WaveEdges& e = desc.edges;
+  const struct {
+    const char* name;
+    WaveBoundary mode;
+  } edges[] = {{"xMin", e.xMin}, {"xMax", e.xMax}, {"yMin", e.yMin}, {"yMax", e.yMax}};
+  for (const auto& edge : edges)
+    if (uint32_t(edge.mode) > uint32_t(WaveBoundary::sponge))
+      return invalid(std::string("WaveSimDesc.edges.") + edge.name + " = " + std::to_string(uint32_t(edge.mode)) +
+                     ": not a WaveBoundary");
+  if ((e.xMin == WaveBoundary::periodic) != (e.xMax == WaveBoundary::periodic))
+    return invalid(std::string("WaveSimDesc.edges: xMin = ") + toString(e.xMin) + " and xMax = " + toString(e.xMax) +
+                   ": periodic must be set on both edges of an axis");
+  if ((e.yMin == WaveBoundary::periodic) != (e.yMax == WaveBoundary::periodic))
+    return invalid(std::string("WaveSimDesc.edges: yMin = ") + toString(e.yMin) + " and yMax = " + toString(e.yMax) +
+                   ": periodic must be set on both edges of an axis");
+  const bool absorbingX = e.xMin == WaveBoundary::absorbing || e.xMax == WaveBoundary::absorbing;
+  const bool absorbingY = e.yMin == WaveBoundary::absorbing || e.yMax == WaveBoundary::absorbing;
+  if (absorbingX && desc.width < 3)
+    return invalid("WaveSimDesc.width = " + std::to_string(desc.width) +
+                   ": an absorbing edge needs at least 3 cells across its axis");
+  if (absorbingY && desc.height < 3)
+    return invalid("WaveSimDesc.height = " + std::to_string(desc.height) +
+                   ": an absorbing edge needs at least 3 cells across its axis");
+  const uint32_t spongesX = (e.xMin == WaveBoundary::sponge ? 1u : 0u) + (e.xMax == WaveBoundary::sponge ? 1u : 0u);
+  const uint32_t spongesY = (e.yMin == WaveBoundary::sponge ? 1u : 0u) + (e.yMax == WaveBoundary::sponge ? 1u : 0u);
+  if (spongesX + spongesY > 0) {
+    if (desc.spongeWidth == 0) return invalid("WaveSimDesc.spongeWidth = 0: must be at least 1");
+    if (uint64_t(desc.spongeWidth) * spongesX > desc.width)
+      return invalid("WaveSimDesc.spongeWidth = " + std::to_string(desc.spongeWidth) + ": " + std::to_string(spongesX) +
+                     " sponge band(s) do not fit in width " + std::to_string(desc.width));
+    if (uint64_t(desc.spongeWidth) * spongesY > desc.height)
+      return invalid("WaveSimDesc.spongeWidth = " + std::to_string(desc.spongeWidth) + ": " + std::to_string(spongesY) +
+                     " sponge band(s) do not fit in height " + std::to_string(desc.height));
+    if (!(desc.spongeStrength > 0.0f && desc.spongeStrength <= 1.0f))
+      return invalid("WaveSimDesc.spongeStrength = " + number(desc.spongeStrength) + ": must be in (0, 1]");
+  }
+  return {};
+}
+
+Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc& desc) {
+  const uint32_t maxSize = context.properties.limits.maxImageDimension2D;
+  if (desc.width < 2 || desc.width > maxSize)
+    return invalid("WaveSimDesc.width = " + std::to_string(desc.width) + ": must be from 2 to " +
+                   std::to_string(maxSize) + " (the device's maxImageDimension2D)");
+  if (desc.height < 2 || desc.height > maxSize)
+    return invalid("WaveSimDesc.height = " + std::to_string(desc.height) + ": must be from 2 to " +
+                   std::to_string(maxSize) + " (the device's maxImageDimension2D)");
+  if (!(isFiniteNumber(desc.stepRate) && desc.stepRate > 0.0f))
+    return invalid("WaveSimDesc.stepRate = " + number(desc.stepRate) + ": must be a positive number of steps per second");
+  if (!(isFiniteNumber(desc.dampingPerSecond) && desc.dampingPerSecond >= 0.0f))
+    return invalid("WaveSimDesc.dampingPerSecond = " + number(desc.dampingPerSecond) + ": must be finite and >= 0");
+  if (desc.maxStepsPerFrame < 1 || desc.maxStepsPerFrame > 1024)
+    return invalid("WaveSimDesc.maxStepsPerFrame = " + std::to_string(desc.maxStepsPerFrame) + ": must be from 1 to 1024");
+  if (desc.framesInFlight < 1 || desc.framesInFlight > 8)
+    return invalid("WaveSimDesc.framesInFlight = " + std::to_string(desc.framesInFlight) + ": must be from 1 to 8");
+  if (desc.maxDropsPerFrame > 65536)
+    return invalid("WaveSimDesc.maxDropsPerFrame = " + std::to_string(desc.maxDropsPerFrame) + ": at most 65536");
+  if (desc.maxBodies > 256) return invalid("WaveSimDesc.maxBodies = " + std::to_string(desc.maxBodies) + ": at most 256");
+  if (desc.blendFormat != VK_FORMAT_UNDEFINED && desc.blendFormat != VK_FORMAT_R16_SFLOAT &&
+      desc.blendFormat != VK_FORMAT_R16G16B16A16_SFLOAT)
+    return invalid("WaveSimDesc.blendFormat = " + std::to_string(desc.blendFormat) +
+                   ": must be VK_FORMAT_UNDEFINED (none), VK_FORMAT_R16_SFLOAT or VK_FORMAT_R16G16B16A16_SFLOAT");
+  const VkImageLayout layout = desc.publishedState.layout;
+  if (layout != VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL && layout != VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL &&
+      layout != VK_IMAGE_LAYOUT_GENERAL)
+    return invalid("WaveSimDesc.publishedState.layout = " + std::to_string(layout) +
+                   ": must be SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or GENERAL");
+  if (desc.publishedState.stages == VK_PIPELINE_STAGE_2_NONE)
+    return invalid("WaveSimDesc.publishedState.stages = 0: name the stages that read the surface");
+  if (Status status = checkEdges(desc); !status) return status;
+
+  Derived derived;
+  derived.stepRate = desc.stepRate;
+  if (desc.courantSquared != 0.0f) {
+    if (!(isFiniteNumber(desc.courantSquared) && desc.courantSquared > 0.0f))
+      return invalid("WaveSimDesc.courantSquared = " + number(desc.courantSquared) +
+                     ": must be > 0 (or 0 to derive k from waveSpeed, cellSize and stepRate)");
+    if (desc.courantSquared > kMaxCourantSquared)
+      return invalid("WaveSimDesc.courantSquared = " + number(desc.courantSquared) +
+                     ": k = (c dt / dx)^2 above the stability bound; the largest allowed value is " +
+                     number(kMaxCourantSquared));
+    derived.courantSquared = desc.courantSquared;
+  } else {
+    if (!(isFiniteNumber(desc.cellSize) && desc.cellSize > 0.0f))
+      return invalid("WaveSimDesc.cellSize = " + number(desc.cellSize) + ": must be a positive number of metres");
+    if (!(isFiniteNumber(desc.waveSpeed) && desc.waveSpeed >= 0.0f))
+      return invalid("WaveSimDesc.waveSpeed = " + number(desc.waveSpeed) + ": must be finite and >= 0");
+    double k = courantSquared(desc.waveSpeed, 1.0 / derived.stepRate, desc.cellSize);
+    if (k > kMaxCourantSquared) {
+      if (!desc.raiseStepRateForStability) {
+        const double largestSpeed = std::sqrt(double(kMaxCourantSquared)) * desc.cellSize * desc.stepRate;
+        const double smallestRate = desc.waveSpeed / (std::sqrt(double(kMaxCourantSquared)) * desc.cellSize);
+        return invalid("WaveSimDesc: k = (waveSpeed / (stepRate * cellSize))^2 = (" + number(desc.waveSpeed) + " / (" +
+                       number(desc.stepRate) + " * " + number(desc.cellSize) + "))^2 = " + number(k) +
+                       " is above the stability bound " + number(kMaxCourantSquared) +
+                       " (the largest allowed k); at this stepRate and cellSize the largest allowed waveSpeed is " +
+                       number(largestSpeed) + " m/s, or raise stepRate to at least " + number(smallestRate) +
+                       " Hz (or set raiseStepRateForStability)");
+      }
+      const double multiplier = std::ceil(std::sqrt(k / double(kSafeCourantSquared)));
+      derived.stepRate = desc.stepRate * multiplier;
+      k = courantSquared(desc.waveSpeed, 1.0 / derived.stepRate, desc.cellSize);
+      context.message(MessageSeverity::info, "WaveSim: stepRate raised from " + number(desc.stepRate) + " to " +
+                                                 number(derived.stepRate) + " Hz so that k = " + number(k) +
+                                                 " stays under the stability bound");
+    }
+    derived.courantSquared = float(k);
+  }
+  derived.dampingPerStep = dampingPerStep(desc.dampingPerSecond, 1.0 / derived.stepRate);
+  if (derived.courantSquared > kSafeCourantSquared && derived.dampingPerStep == 1.0f)
+    context.message(MessageSeverity::warning,
+                    "WaveSim: k = " + number(derived.courantSquared) +
+                        " without damping: at k = 0.5 the checkerboard mode grows linearly; keep k <= 0.49");
+  return derived;
+}
+
+Status checkFormat(const detail::ContextState& context, VkFormat format, VkFormatFeatureFlags needed,
+                   const char* formatName, const char* use) {
+  VkFormatProperties properties{};
+  context.vk.vkGetPhysicalDeviceFormatProperties(context.physicalDevice, format, &properties);
+  if ((properties.optimalTilingFeatures & needed) != needed)
+    return Status::error(ErrorCode::unsupportedFormat,
+                         std::string("WaveSim: this device lacks ") + use + " for " + formatName);
+  return {};
+}
+
+Status checkFormats(const detail::ContextState& context, const WaveSimDesc& desc) {
+  constexpr VkFormatFeatureFlags transfer = VK_FORMAT_FEATURE_TRANSFER_SRC_BIT | VK_FORMAT_FEATURE_TRANSFER_DST_BIT;
+  if (Status s = checkFormat(context, VK_FORMAT_R32_SFLOAT, VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT | transfer,
+                             "VK_FORMAT_R32_SFLOAT", "storage images (the heights)");
+      !s)
+    return s;
+  if (Status s = checkFormat(context, VK_FORMAT_R8_UINT, VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT | transfer,
+                             "VK_FORMAT_R8_UINT", "storage images (the obstacle mask)");
+      !s)
+    return s;
+  if (Status s = checkFormat(context, VK_FORMAT_R16G16B16A16_SFLOAT,
+                             VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT | VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT,
+                             "VK_FORMAT_R16G16B16A16_SFLOAT", "filtered sampling and storage (the published surface)");
+      !s)
+    return s;
+  if (desc.blendFormat != VK_FORMAT_UNDEFINED) {
+    const char* name = desc.blendFormat == VK_FORMAT_R16_SFLOAT ? "VK_FORMAT_R16_SFLOAT" : "VK_FORMAT_R16G16B16A16_SFLOAT";
+    if (Status s = checkFormat(context, desc.blendFormat,
+                               VK_FORMAT_FEATURE_STORAGE_IMAGE_BIT | VK_FORMAT_FEATURE_COLOR_ATTACHMENT_BLEND_BIT |
+                                   VK_FORMAT_FEATURE_TRANSFER_DST_BIT,
+                               name, "blended color attachments and storage (the blend image)");
+        !s)
+      return s;
+  }
+  return {};
+}
+
+Status checkPosition(const char* what, float x, float y, uint32_t width, uint32_t height) {
+  if (!isFiniteNumber(x) || !isFiniteNumber(y))
+    return invalid(std::string(what) + " at (" + number(x) + ", " + number(y) + "): not finite");
+  if (x < 0.0f || y < 0.0f || x > float(width) || y > float(height))
+    return invalid(std::string(what) + " at (" + number(x) + ", " + number(y) + ") is outside the " +
+                   std::to_string(width) + " x " + std::to_string(height) + " grid (positions are in cells, [0, " +
+                   std::to_string(width) + "] x [0, " + std::to_string(height) + "])");
+  return {};
+}
+
+bool samePose(const WaveBody& a, const WaveBody& b) {
+  return a.x == b.x && a.y == b.y && a.heading == b.heading && a.halfLength == b.halfLength &&
+         a.halfWidth == b.halfWidth && a.depth == b.depth;
+}
+
+gpu::WaveFootprintData toGpu(const reference::WaveFootprint& f) {
+  return {f.x, f.y, f.cosHeading, f.sinHeading, f.inverseRadiusX, f.inverseRadiusY, f.scale, 0.0f};
+}
+
+}  // namespace
+
+struct WaveSim::State {
+  detail::ContextState* context = nullptr;
+  WaveSimDesc desc;
+  Derived derived;
+  float mur = 0, murDiagonal = 0;
+  uint32_t footprintCapacity = 0;  // per frame slot
+
+  detail::GpuImage heights[2];
+  detail::GpuImage mask;
+  detail::GpuImage surfaceImage;
+  detail::GpuImage blend;
+  VkSampler sampler = VK_NULL_HANDLE;
+  detail::GpuBuffer counter;         // device local: the GPU's running count of non-finite cells
+  detail::GpuBuffer counterReadback; // host visible: one uint32 per frame slot
+  detail::GpuBuffer footprints;      // host visible: footprintCapacity per frame slot
+  detail::GpuBuffer stateUpload;     // host visible, allocated by the first setState: 2 * cells floats per slot
+  detail::GpuBuffer maskUpload;      // host visible, allocated by the first setObstacles: cells bytes per slot
+
+  detail::ComputePipeline step, stepWithObstacles, disturb, publish;
+  VkDescriptorPool stepPool = VK_NULL_HANDLE, disturbPool = VK_NULL_HANDLE, publishPool = VK_NULL_HANDLE;
+  VkDescriptorSet stepSets[2]{};     // [i]: h = heights[i], h_prev = heights[1 - i]
+  VkDescriptorSet publishSets[2]{};
+  VkDescriptorSet disturbSet = VK_NULL_HANDLE;
+
+  WaveSurface surface;
+  uint32_t current = 0;              // heights[current] holds h
+  uint64_t frame = 0;
+  uint64_t steps = 0;
+  double accumulator = 0;
+  bool initialized = false;          // the first record cleared everything
+  bool maskInitialized = false;      // the mask left UNDEFINED (a copy may come before the first record)
+  bool capReported = false;
+  ImageState blendState;
+  uint32_t nonFiniteCached = 0;
+
+  // Host-side queues, landed by the next record.
+  std::vector<WaveDrop> drops;
+  struct Body {
+    bool present = false;
+    bool placed = false;  // `applied` has been landed once
+    WaveBody applied;
+    WaveBody pending;
+    bool hasPending = false;
+  };
+  std::vector<Body> bodies;
+  std::vector<float> pendingState;  // h then h_prev
+  bool statePending = false;
+  std::vector<uint8_t> pendingMask;
+  bool maskPending = false;
+  bool obstaclesActive = false;
+  bool maskChanged = false;  // the next record zeroes obstacle cells over the whole grid
+
+  size_t cells() const { return size_t(desc.width) * desc.height; }
+
+  ~State() {
+    if (context == nullptr) return;
+    const detail::ContextState& c = *context;
+    for (VkDescriptorPool pool : {stepPool, disturbPool, publishPool})
+      if (pool != VK_NULL_HANDLE) c.vk.vkDestroyDescriptorPool(c.device, pool, c.allocator);
+    for (detail::ComputePipeline* p : {&step, &stepWithObstacles, &disturb, &publish}) detail::destroy(c, *p);
+    if (sampler != VK_NULL_HANDLE) c.vk.vkDestroySampler(c.device, sampler, c.allocator);
+    for (detail::GpuImage* image : {&heights[0], &heights[1], &mask, &surfaceImage, &blend}) detail::destroy(c, *image);
+    for (detail::GpuBuffer* buffer : {&counter, &counterReadback, &footprints, &stateUpload, &maskUpload})
+      detail::destroy(c, *buffer);
+  }
+
+  Status createResources();
+  Status createPipelines();
+  void initialize(VkCommandBuffer cmd);
+  bool upload(VkCommandBuffer cmd, uint32_t slot);
+  bool disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateUploaded);
+  void runSteps(VkCommandBuffer cmd, uint32_t count);
+  void publishSurface(VkCommandBuffer cmd);
+  void recordFrame(VkCommandBuffer cmd, uint32_t count);
+};
+
+Status WaveSim::State::createResources() {
+  const detail::ContextState& c = *context;
+  const uint32_t w = desc.width, h = desc.height;
+  for (int i = 0; i < 2; ++i) {
+    detail::ImageDesc image;
+    image.format = VK_FORMAT_R32_SFLOAT;
+    image.width = w;
+    image.height = h;
+    image.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    image.name = "WaveSim height";
+    Result<detail::GpuImage> created = detail::createImage(c, image);
+    if (!created) return created.status();
+    heights[i] = created.value();
+  }
+  {
+    detail::ImageDesc image;
+    image.format = VK_FORMAT_R8_UINT;
+    image.width = w;
+    image.height = h;
+    image.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    image.name = "WaveSim obstacle mask";
+    Result<detail::GpuImage> created = detail::createImage(c, image);
+    if (!created) return created.status();
+    mask = created.value();
+  }
+  {
+    detail::ImageDesc image;
+    image.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    image.width = w;
+    image.height = h;
+    image.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+    image.name = "WaveSim published surface";
+    Result<detail::GpuImage> created = detail::createImage(c, image);
+    if (!created) return created.status();
+    surfaceImage = created.value();
+  }
+  if (desc.blendFormat != VK_FORMAT_UNDEFINED) {
+    detail::ImageDesc image;
+    image.format = desc.blendFormat;
+    image.width = w;
+    image.height = h;
+    image.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    image.name = "WaveSim blend image";
+    Result<detail::GpuImage> created = detail::createImage(c, image);
+    if (!created) return created.status();
+    blend = created.value();
+  }
+
+  VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  info.magFilter = VK_FILTER_LINEAR;
+  info.minFilter = VK_FILTER_LINEAR;
+  info.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  const bool periodicX = desc.edges.xMin == WaveBoundary::periodic;
+  const bool periodicY = desc.edges.yMin == WaveBoundary::periodic;
+  info.addressModeU = periodicX ? VK_SAMPLER_ADDRESS_MODE_REPEAT : VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  info.addressModeV = periodicY ? VK_SAMPLER_ADDRESS_MODE_REPEAT : VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  info.maxLod = 0.0f;
+  VkResult result = c.vk.vkCreateSampler(c.device, &info, c.allocator, &sampler);
+  if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateSampler(WaveSim surface)");
+
+  Result<detail::GpuBuffer> buffer =
+      detail::createBuffer(c, 4, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_SRC_BIT |
+                                     VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                           detail::MemoryUse::deviceLocal, "WaveSim non-finite counter");
+  if (!buffer) return buffer.status();
+  counter = buffer.value();
+  buffer = detail::createBuffer(c, VkDeviceSize(4) * desc.framesInFlight, VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                                detail::MemoryUse::hostVisible, "WaveSim counter read-back");
+  if (!buffer) return buffer.status();
+  counterReadback = buffer.value();
+  std::memset(counterReadback.mapped, 0, counterReadback.size);
+  footprintCapacity = desc.maxDropsPerFrame + 2 * desc.maxBodies;
+  const VkDeviceSize footprintBytes =
+      VkDeviceSize(std::max(footprintCapacity, 1u)) * sizeof(gpu::WaveFootprintData) * desc.framesInFlight;
+  buffer = detail::createBuffer(c, footprintBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, detail::MemoryUse::hostVisible,
+                                "WaveSim footprint ring");
+  if (!buffer) return buffer.status();
+  footprints = buffer.value();
+
+  surface.image = surfaceImage.image;
+  surface.view = surfaceImage.view;
+  surface.sampler = sampler;
+  surface.width = w;
+  surface.height = h;
+  surface.state = desc.publishedState;
+  drops.reserve(desc.maxDropsPerFrame);
+  bodies.resize(desc.maxBodies);
+  return {};
+}
+
+Status WaveSim::State::createPipelines() {
+  const detail::ContextState& c = *context;
+  WaveSpecialization specialization;
+  specialization.width = int32_t(desc.width);
+  specialization.height = int32_t(desc.height);
+  specialization.edgeXMin = uint32_t(desc.edges.xMin);
+  specialization.edgeXMax = uint32_t(desc.edges.xMax);
+  specialization.edgeYMin = uint32_t(desc.edges.yMin);
+  specialization.edgeYMax = uint32_t(desc.edges.yMax);
+  specialization.spongeWidth = int32_t(std::max(desc.spongeWidth, 1u));
+
+  auto build = [&](const char* name, std::span<const uint32_t> spirv,
+                   std::span<const VkDescriptorSetLayoutBinding> bindings, uint32_t pushSize,
+                   const WaveSpecialization& values, detail::ComputePipeline& out) -> Status {
+    detail::ComputePipelineDesc pipeline;
+    pipeline.name = name;
+    pipeline.spirv = spirv;
+    pipeline.bindings = bindings;
+    pipeline.pushConstantSize = pushSize;
+    pipeline.specializationEntries = kSpecializationEntries;
+    pipeline.specializationData = &values;
+    pipeline.specializationSize = sizeof values;
+    Result<detail::ComputePipeline> created = detail::createComputePipeline(c, pipeline);
+    if (!created) return created.status();
+    out = created.value();
+    return {};
+  };
+
+  const VkDescriptorSetLayoutBinding stepBindings[] = {
+      detail::computeBinding(0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)};
+  if (Status s = build("WaveSim step", spirv::wave_step_comp, stepBindings, sizeof(gpu::WaveStepConstants),
+                       specialization, step);
+      !s)
+    return s;
+  WaveSpecialization withObstacles = specialization;
+  withObstacles.obstacles = VK_TRUE;
+  if (Status s = build("WaveSim step with obstacles", spirv::wave_step_comp, stepBindings,
+                       sizeof(gpu::WaveStepConstants), withObstacles, stepWithObstacles);
+      !s)
+    return s;
+
+  const bool withBlend = desc.blendFormat != VK_FORMAT_UNDEFINED;
+  const VkDescriptorSetLayoutBinding disturbBindings[] = {
+      detail::computeBinding(0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER),
+      detail::computeBinding(4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)};
+  const std::span<const VkDescriptorSetLayoutBinding> disturbSpan(disturbBindings, withBlend ? 5 : 4);
+  std::span<const uint32_t> disturbSpirv = spirv::wave_disturb_comp;
+  if (desc.blendFormat == VK_FORMAT_R16_SFLOAT) disturbSpirv = spirv::wave_disturb_blend_r16f_comp;
+  if (desc.blendFormat == VK_FORMAT_R16G16B16A16_SFLOAT) disturbSpirv = spirv::wave_disturb_blend_rgba16f_comp;
+  if (Status s = build("WaveSim disturbances", disturbSpirv, disturbSpan, sizeof(gpu::WaveDisturbConstants),
+                       specialization, disturb);
+      !s)
+    return s;
+
+  const VkDescriptorSetLayoutBinding publishBindings[] = {
+      detail::computeBinding(0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)};
+  if (Status s = build("WaveSim publish", spirv::wave_publish_comp, publishBindings, 0, specialization, publish); !s)
+    return s;
+
+  // Descriptor sets for both ping-pong directions, written once here and never again.
+  Result<VkDescriptorPool> pool = detail::createDescriptorPool(c, stepBindings, 2, "WaveSim step");
+  if (!pool) return pool.status();
+  stepPool = pool.value();
+  pool = detail::createDescriptorPool(c, publishBindings, 2, "WaveSim publish");
+  if (!pool) return pool.status();
+  publishPool = pool.value();
+  pool = detail::createDescriptorPool(c, disturbSpan, 1, "WaveSim disturbances");
+  if (!pool) return pool.status();
+  disturbPool = pool.value();
+
+  for (uint32_t i = 0; i < 2; ++i) {
+    Result<VkDescriptorSet> set = detail::allocateDescriptorSet(c, stepPool, step.setLayout, "WaveSim step");
+    if (!set) return set.status();
+    stepSets[i] = set.value();
+    detail::DescriptorWriter(stepSets[i])
+        .storageImage(0, heights[i].view)
+        .storageImage(1, heights[1 - i].view)
+        .storageImage(2, mask.view)
+        .storageBuffer(3, counter.buffer)
+        .update(c);
+    set = detail::allocateDescriptorSet(c, publishPool, publish.setLayout, "WaveSim publish");
+    if (!set) return set.status();
+    publishSets[i] = set.value();
+    detail::DescriptorWriter(publishSets[i])
+        .storageImage(0, heights[i].view)
+        .storageImage(1, heights[1 - i].view)
+        .storageImage(2, surfaceImage.view)
+        .update(c);
+  }
+  Result<VkDescriptorSet> set = detail::allocateDescriptorSet(c, disturbPool, disturb.setLayout, "WaveSim disturbances");
+  if (!set) return set.status();
+  disturbSet = set.value();
+  detail::DescriptorWriter writer(disturbSet);
+  writer.storageImage(0, heights[0].view)
+      .storageImage(1, heights[1].view)
+      .storageImage(2, mask.view)
+      .storageBuffer(3, footprints.buffer);
+  if (withBlend) writer.storageImage(4, blend.view);
+  writer.update(c);
+  return {};
+}
+
+Result<WaveSim> WaveSim::create(Context& context, const WaveSimDesc& desc) {
+  detail::ContextState& c = context.state();
+  Result<Derived> derived = checkDesc(c, desc);
+  if (!derived) return derived.status();
+  if (Status status = checkFormats(c, desc); !status) return status;
+
+  auto state = std::make_unique<State>();
+  state->context = &c;
+  state->desc = desc;
+  state->derived = derived.value();
+  state->mur = reference::murCoefficient(state->derived.courantSquared);
+  state->murDiagonal = reference::murDiagonalCoefficient(state->derived.courantSquared);
+  // On failure the State's destructor releases whatever was made.
+  if (Status status = state->createResources(); !status) return status;
+  if (Status status = state->createPipelines(); !status) return status;
+  return WaveSim(std::move(state));
+}
+
+WaveSim::WaveSim(std::unique_ptr<State> state) : state_(std::move(state)) {}
+WaveSim::WaveSim(WaveSim&&) noexcept = default;
+WaveSim& WaveSim::operator=(WaveSim&&) noexcept = default;
+WaveSim::~WaveSim() = default;
+
+// ---- recording -------------------------------------------------------------------------------------
+
+void WaveSim::State::initialize(VkCommandBuffer cmd) {
+  const detail::VulkanFunctions& vk = context->vk;
+  std::vector<VkImageMemoryBarrier2> barriers;
+  std::vector<VkImage> images = {heights[0].image, heights[1].image};
+  if (!maskInitialized) images.push_back(mask.image);
+  if (blend.image != VK_NULL_HANDLE) images.push_back(blend.image);
+  for (VkImage image : images) barriers.push_back(detail::imageBarrier(image, ImageState{}, kClearTarget));
+  detail::pipelineBarrier(vk, cmd, barriers);
+
+  const VkClearColorValue zero{};
+  const VkImageSubresourceRange range = detail::colorRange();
+  for (VkImage image : images) vk.vkCmdClearColorImage(cmd, image, kClearTarget.layout, &zero, 1, &range);
+  vk.vkCmdFillBuffer(cmd, counter.buffer, 0, VK_WHOLE_SIZE, 0);
+
+  // Heights and mask go to GENERAL for the passes; the blend image waits in kClearTarget for the
+  // disturbance pass of this record.
+  barriers.clear();
+  for (VkImage image : images)
+    if (image != blend.image) barriers.push_back(detail::imageBarrier(image, kClearTarget, kComputeStorage));
+  const VkMemoryBarrier2 counterCleared = detail::memoryBarrier(
+      VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
+      VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT);
+  detail::pipelineBarrier(vk, cmd, barriers, std::span(&counterCleared, 1));
+  if (blend.image != VK_NULL_HANDLE) blendState = kClearTarget;
+  maskInitialized = true;
+  initialized = true;
+}
+
+// Copies what setState and setObstacles queued into this frame's upload slots and records the copies.
+// Returns whether the state was replaced.
+bool WaveSim::State::upload(VkCommandBuffer cmd, uint32_t slot) {
+  if (!statePending && !maskPending) return false;
+  const detail::VulkanFunctions& vk = context->vk;
+  std::vector<VkImage> targets;
+  if (statePending) targets = {heights[0].image, heights[1].image};
+  if (maskPending) targets.push_back(mask.image);
+  std::vector<VkImageMemoryBarrier2> barriers;
+  for (VkImage image : targets) barriers.push_back(detail::imageBarrier(image, kAfterPasses, kCopyTarget));
+  detail::pipelineBarrier(vk, cmd, barriers);
+
+  VkBufferImageCopy copy{};
+  copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  copy.imageExtent = {desc.width, desc.height, 1};
+  const bool stateReplaced = statePending;
+  if (statePending) {
+    const VkDeviceSize slotBytes = VkDeviceSize(cells()) * 2 * sizeof(float);
+    const VkDeviceSize offset = slotBytes * slot;
+    std::memcpy(static_cast<char*>(stateUpload.mapped) + offset, pendingState.data(), slotBytes);
+    copy.bufferOffset = offset;
+    vk.vkCmdCopyBufferToImage(cmd, stateUpload.buffer, heights[current].image, kCopyTarget.layout, 1, &copy);
+    copy.bufferOffset = offset + slotBytes / 2;
+    vk.vkCmdCopyBufferToImage(cmd, stateUpload.buffer, heights[1 - current].image, kCopyTarget.layout, 1, &copy);
+    statePending = false;
+  }
+  if (maskPending) {
+    const VkDeviceSize offset = VkDeviceSize(cells()) * slot;
+    std::memcpy(static_cast<char*>(maskUpload.mapped) + offset, pendingMask.data(), cells());
+    copy.bufferOffset = offset;
+    vk.vkCmdCopyBufferToImage(cmd, maskUpload.buffer, mask.image, kCopyTarget.layout, 1, &copy);
+    maskPending = false;
+  }
+  barriers.clear();
+  for (VkImage image : targets) barriers.push_back(detail::imageBarrier(image, kCopyTarget, kComputeStorage));
+  detail::pipelineBarrier(vk, cmd, barriers);
+  return stateReplaced;
+}
+
+// Lands drops, moved bodies, the blend image and new obstacles. Returns whether it dispatched.
+bool WaveSim::State::disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateReplaced) {
+  const detail::VulkanFunctions& vk = context->vk;
+  const uint32_t w = desc.width, h = desc.height;
+  // Footprints in the reference's order: drops, then each moved body's old and new pose.
+  auto* ring = static_cast<gpu::WaveFootprintData*>(footprints.mapped) + size_t(footprintCapacity) * slot;
+  uint32_t count = 0;
+  reference::CellRect rect{int32_t(w), int32_t(h), 0, 0};
+  auto add = [&](const reference::WaveFootprint& f) {
+    ring[count++] = toGpu(f);
+    const reference::CellRect cellsTouched = reference::footprintCells(f, w, h);
+    if (cellsTouched.empty()) return;
+    rect.x0 = std::min(rect.x0, cellsTouched.x0);
+    rect.y0 = std::min(rect.y0, cellsTouched.y0);
+    rect.x1 = std::max(rect.x1, cellsTouched.x1);
+    rect.y1 = std::max(rect.y1, cellsTouched.y1);
+  };
+  for (const WaveDrop& drop : drops) add(reference::dropFootprint(drop));
+  drops.clear();
+  for (Body& body : bodies) {
+    if (!body.present || !body.hasPending) continue;
+    if (body.placed && !samePose(body.applied, body.pending)) {
+      add(reference::bodyFootprint(body.applied, +1.0f, w, h));
+      add(reference::bodyFootprint(body.pending, -1.0f, w, h));
+    }
+    body.applied = body.pending;
+    body.placed = true;
+    body.hasPending = false;
+  }
+
+  const bool withBlend = blend.image != VK_NULL_HANDLE;
+  const bool zeroObstacles = obstaclesActive && (maskChanged || stateReplaced);
+  maskChanged = false;
+  if (withBlend || zeroObstacles) rect = {0, 0, int32_t(w), int32_t(h)};
+  if (rect.empty()) return false;
+
+  if (withBlend) {
+    const VkImageMemoryBarrier2 toCompute = detail::imageBarrier(blend.image, blendState, kComputeStorage);
+    detail::pipelineBarrier(vk, cmd, std::span(&toCompute, 1));
+  }
+  detail::bindCompute(*context, cmd, disturb, disturbSet);
+  gpu::WaveDisturbConstants constants{};
+  constants.originX = rect.x0;
+  constants.originY = rect.y0;
+  constants.sizeX = uint32_t(rect.x1 - rect.x0);
+  constants.sizeY = uint32_t(rect.y1 - rect.y0);
+  constants.firstFootprint = footprintCapacity * slot;
+  constants.footprintCount = count;
+  constants.blend = withBlend ? 1u : 0u;
+  constants.obstacles = obstaclesActive ? 1u : 0u;
+  detail::pushConstants(*context, cmd, disturb, constants);
+  vk.vkCmdDispatch(cmd, detail::divideRoundingUp(constants.sizeX, gpu::kWaveGroupSize),
+                   detail::divideRoundingUp(constants.sizeY, gpu::kWaveGroupSize), 1);
+  if (withBlend) {
+    const VkImageMemoryBarrier2 toEngine = detail::imageBarrier(blend.image, kComputeStorage, kBlendHandOut);
+    detail::pipelineBarrier(vk, cmd, std::span(&toEngine, 1));
+    blendState = kBlendHandOut;
+  }
+  return true;
+}
+
+void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count) {
+  if (count == 0) return;
+  const detail::VulkanFunctions& vk = context->vk;
+  const detail::ComputePipeline& pipeline = obstaclesActive ? stepWithObstacles : step;
+  vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+  gpu::WaveStepConstants constants{};
+  constants.courantSquared = derived.courantSquared;
+  constants.dampingPerStep = derived.dampingPerStep;
+  constants.murCoefficient = mur;
+  constants.murDiagonalCoefficient = murDiagonal;
+  constants.spongeStrength = desc.spongeStrength;
+  constants.spongeInverseWidth = 1.0f / float(std::max(desc.spongeWidth, 1u));
+  detail::pushConstants(*context, cmd, pipeline, constants);
+  const uint32_t groupsX = detail::divideRoundingUp(desc.width, gpu::kWaveGroupSize);
+  const uint32_t groupsY = detail::divideRoundingUp(desc.height, gpu::kWaveGroupSize);
+  for (uint32_t i = 0; i < count; ++i) {
+    // Each step reads what the previous one wrote and overwrites what it read.
+    if (i > 0) detail::computeToComputeBarrier(vk, cmd);
+    vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout, 0, 1, &stepSets[current], 0,
+                               nullptr);
+    vk.vkCmdDispatch(cmd, groupsX, groupsY, 1);
+    current = 1 - current;
+  }
+  steps += count;
+}
+
+void WaveSim::State::publishSurface(VkCommandBuffer cmd) {
+  const detail::VulkanFunctions& vk = context->vk;
+  // The previous frame's readers (desc.publishedState) finish before this frame's write; the first
+  // time there is nothing to keep.
+  const ImageState before = frame == 0 ? ImageState{} : desc.publishedState;
+  const ImageState write{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                         VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
+  const VkImageMemoryBarrier2 toWrite = detail::imageBarrier(surfaceImage.image, before, write);
+  const VkMemoryBarrier2 heightsWritten = detail::memoryBarrier(
+      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT);
+  detail::pipelineBarrier(vk, cmd, std::span(&toWrite, 1), std::span(&heightsWritten, 1));
+  detail::bindCompute(*context, cmd, publish, publishSets[current]);
+  vk.vkCmdDispatch(cmd, detail::divideRoundingUp(desc.width, gpu::kWaveGroupSize),
+                   detail::divideRoundingUp(desc.height, gpu::kWaveGroupSize), 1);
+  const VkImageMemoryBarrier2 toReaders = detail::imageBarrier(surfaceImage.image, write, desc.publishedState);
+  detail::pipelineBarrier(vk, cmd, std::span(&toReaders, 1));
+}
+
+void WaveSim::State::recordFrame(VkCommandBuffer cmd, uint32_t count) {
+  const detail::VulkanFunctions& vk = context->vk;
+  const uint32_t slot = uint32_t(frame % desc.framesInFlight);
+  // This slot was last written by the record framesInFlight frames ago, which has completed.
+  if (frame >= desc.framesInFlight) nonFiniteCached = static_cast<const uint32_t*>(counterReadback.mapped)[slot];
+
+  const bool first = !initialized;
+  if (first) {
+    initialize(cmd);
+  } else {
+    // The previous frame's passes and copies (and any copy the engine or a tool made from the state
+    // images) finish before this frame's.
+    const VkMemoryBarrier2 previous = detail::memoryBarrier(
+        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+        VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT,
+        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_READ_BIT |
+            VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    detail::pipelineBarrier(vk, cmd, {}, std::span(&previous, 1));
+  }
+  const bool stateReplaced = upload(cmd, slot);
+  const bool disturbed = disturbances(cmd, slot, stateReplaced);
+  if (disturbed && count > 0) detail::computeToComputeBarrier(vk, cmd);
+  runSteps(cmd, count);
+  if (first || disturbed || stateReplaced || count > 0) publishSurface(cmd);
+
+  // The counter: the steps' atomics, then a copy into this frame's read-back slot for the host.
+  const VkMemoryBarrier2 counted = detail::memoryBarrier(
+      VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT,
+      VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT | VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COPY_BIT,
+      VK_ACCESS_2_TRANSFER_READ_BIT);
+  detail::pipelineBarrier(vk, cmd, {}, std::span(&counted, 1));
+  const VkBufferCopy copy{0, VkDeviceSize(4) * slot, 4};
+  vk.vkCmdCopyBuffer(cmd, counter.buffer, counterReadback.buffer, 1, &copy);
+  const VkMemoryBarrier2 toHost = detail::memoryBarrier(VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT,
+                                                        VK_PIPELINE_STAGE_2_HOST_BIT, VK_ACCESS_2_HOST_READ_BIT);
+  detail::pipelineBarrier(vk, cmd, {}, std::span(&toHost, 1));
+  ++frame;
+}
+
+uint32_t WaveSim::record(VkCommandBuffer cmd, double frameSeconds) {
+  State& s = *state_;
+  if (!std::isfinite(frameSeconds) || frameSeconds < 0) frameSeconds = 0;
+  s.accumulator += frameSeconds;
+  // A hair of slack so that a frame of exactly n / stepRate seconds runs n steps despite rounding.
+  double due = std::floor(s.accumulator * s.derived.stepRate + 1e-6);
+  uint32_t count = 0;
+  if (due > double(s.desc.maxStepsPerFrame)) {
+    count = s.desc.maxStepsPerFrame;
+    s.accumulator = 0;
+    if (!s.capReported) {
+      s.capReported = true;
+      s.context->message(MessageSeverity::warning,
+                         "WaveSim: a frame needed " + number(due) + " steps, more than maxStepsPerFrame = " +
+                             std::to_string(s.desc.maxStepsPerFrame) +
+                             "; the rest of the frame time is dropped (reported once)");
+    }
+  } else {
+    count = uint32_t(due);
+    s.accumulator = std::max(0.0, s.accumulator - double(count) / s.derived.stepRate);
+  }
+  s.recordFrame(cmd, count);
+  return count;
+}
+
+void WaveSim::recordSteps(VkCommandBuffer cmd, uint32_t steps) { state_->recordFrame(cmd, steps); }
+
+// ---- host-side queues -------------------------------------------------------------------------------
+
+Status WaveSim::addDrop(const WaveDrop& drop) {
+  State& s = *state_;
+  if (Status status = checkPosition("WaveSim::addDrop: a drop", drop.x, drop.y, s.desc.width, s.desc.height); !status)
+    return status;
+  if (!(isFiniteNumber(drop.radius) && drop.radius > 0.0f))
+    return invalid("WaveSim::addDrop: radius = " + number(drop.radius) + ": must be a positive number of cells");
+  if (!isFiniteNumber(drop.amplitude)) return invalid("WaveSim::addDrop: amplitude = " + number(drop.amplitude) + ": not finite");
+  if (s.drops.size() >= s.desc.maxDropsPerFrame)
+    return invalid("WaveSim::addDrop: " + std::to_string(s.drops.size()) +
+                   " drops already queued for the next record (WaveSimDesc.maxDropsPerFrame = " +
+                   std::to_string(s.desc.maxDropsPerFrame) + ")");
+  s.drops.push_back(drop);
+  return {};
+}
+
+Status WaveSim::setBody(uint32_t index, const WaveBody& body) {
+  State& s = *state_;
+  if (index >= s.bodies.size())
+    return invalid("WaveSim::setBody: index = " + std::to_string(index) +
+                   ": out of range (WaveSimDesc.maxBodies = " + std::to_string(s.bodies.size()) + ")");
+  if (Status status = checkPosition("WaveSim::setBody: a body", body.x, body.y, s.desc.width, s.desc.height); !status)
+    return status;
+  if (!isFiniteNumber(body.heading) || !isFiniteNumber(body.depth))
+    return invalid("WaveSim::setBody: heading = " + number(body.heading) + ", depth = " + number(body.depth) +
+                   ": not finite");
+  if (!(isFiniteNumber(body.halfLength) && body.halfLength > 0.0f && isFiniteNumber(body.halfWidth) &&
+        body.halfWidth > 0.0f))
+    return invalid("WaveSim::setBody: halfLength = " + number(body.halfLength) + ", halfWidth = " +
+                   number(body.halfWidth) + ": must be positive numbers of cells");
+  State::Body& slot = s.bodies[index];
+  slot.present = true;
+  slot.pending = body;
+  slot.hasPending = true;
+  return {};
+}
+
+Status WaveSim::removeBody(uint32_t index) {
+  State& s = *state_;
+  if (index >= s.bodies.size())
+    return invalid("WaveSim::removeBody: index = " + std::to_string(index) +
+                   ": out of range (WaveSimDesc.maxBodies = " + std::to_string(s.bodies.size()) + ")");
+  s.bodies[index] = {};
+  return {};
+}
+
+Status WaveSim::setState(std::span<const float> height, std::span<const float> previousHeight) {
+  State& s = *state_;
+  const size_t cells = s.cells();
+  if (height.size() != cells)
+    return invalid("WaveSim::setState: " + std::to_string(height.size()) + " heights given; the " +
+                   std::to_string(s.desc.width) + " x " + std::to_string(s.desc.height) + " grid needs " +
+                   std::to_string(cells));
+  if (!previousHeight.empty() && previousHeight.size() != cells)
+    return invalid("WaveSim::setState: " + std::to_string(previousHeight.size()) +
+                   " previous heights given; the grid needs " + std::to_string(cells) + " (or none: at rest)");
+  for (size_t i = 0; i < cells; ++i) {
+    if (!isFiniteNumber(height[i]))
+      return invalid("WaveSim::setState: height[" + std::to_string(i) + "] (cell " + std::to_string(i % s.desc.width) +
+                     ", " + std::to_string(i / s.desc.width) + ") = " + number(height[i]) + ": not finite");
+    if (!previousHeight.empty() && !isFiniteNumber(previousHeight[i]))
+      return invalid("WaveSim::setState: previousHeight[" + std::to_string(i) + "] = " + number(previousHeight[i]) +
+                     ": not finite");
+  }
+  if (s.stateUpload.buffer == VK_NULL_HANDLE) {
+    Result<detail::GpuBuffer> buffer =
+        detail::createBuffer(*s.context, VkDeviceSize(cells) * 2 * sizeof(float) * s.desc.framesInFlight,
+                             VK_BUFFER_USAGE_TRANSFER_SRC_BIT, detail::MemoryUse::hostVisible, "WaveSim state upload");
+    if (!buffer) return buffer.status();
+    s.stateUpload = buffer.value();
+  }
+  s.pendingState.resize(cells * 2);
+  std::copy(height.begin(), height.end(), s.pendingState.begin());
+  if (previousHeight.empty())
+    std::copy(height.begin(), height.end(), s.pendingState.begin() + cells);
+  else
+    std::copy(previousHeight.begin(), previousHeight.end(), s.pendingState.begin() + cells);
+  s.statePending = true;
+  return {};
+}
+
+Status WaveSim::setObstacles(std::span<const uint8_t> mask) {
+  State& s = *state_;
+  const size_t cells = s.cells();
+  if (mask.size() != cells)
+    return invalid("WaveSim::setObstacles: a mask of " + std::to_string(mask.size()) + " bytes; the " +
+                   std::to_string(s.desc.width) + " x " + std::to_string(s.desc.height) + " grid needs " +
+                   std::to_string(cells));
+  if (s.maskUpload.buffer == VK_NULL_HANDLE) {
+    Result<detail::GpuBuffer> buffer =
+        detail::createBuffer(*s.context, VkDeviceSize(cells) * s.desc.framesInFlight, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                             detail::MemoryUse::hostVisible, "WaveSim obstacle upload");
+    if (!buffer) return buffer.status();
+    s.maskUpload = buffer.value();
+  }
+  s.pendingMask.assign(mask.begin(), mask.end());
+  s.maskPending = true;
+  s.obstaclesActive = std::any_of(mask.begin(), mask.end(), [](uint8_t v) { return v != 0; });
+  s.maskChanged = true;
+  return {};
+}
+
+void WaveSim::clearObstacles() {
+  State& s = *state_;
+  s.maskPending = false;
+  s.obstaclesActive = false;
+  s.maskChanged = false;
+}
+
+Status WaveSim::recordObstacleCopy(VkCommandBuffer cmd, const WaveObstacleImage& source) {
+  State& s = *state_;
+  if (source.image == VK_NULL_HANDLE) return invalid("WaveObstacleImage.image is VK_NULL_HANDLE");
+  const VkFormat f = source.format;
+  if (f != VK_FORMAT_R8_UNORM && f != VK_FORMAT_R8_UINT && f != VK_FORMAT_R8_SNORM && f != VK_FORMAT_R8_SINT &&
+      f != VK_FORMAT_R8_SRGB)
+    return Status::error(ErrorCode::unsupportedFormat, "WaveObstacleImage.format = " + std::to_string(f) +
+                                                           ": must be a one-byte format (VK_FORMAT_R8_*)");
+  if (source.width != s.desc.width || source.height != s.desc.height)
+    return invalid("WaveObstacleImage: a mask of " + std::to_string(source.width) + " x " +
+                   std::to_string(source.height) + "; the grid is " + std::to_string(s.desc.width) + " x " +
+                   std::to_string(s.desc.height));
+  if (source.state.layout == VK_IMAGE_LAYOUT_UNDEFINED || source.state.layout == VK_IMAGE_LAYOUT_PREINITIALIZED)
+    return invalid("WaveObstacleImage.state.layout = " + std::to_string(source.state.layout) +
+                   ": the image holds no defined contents in that layout");
+
+  const detail::VulkanFunctions& vk = s.context->vk;
+  const VkImageSubresourceRange sourceRange = detail::colorRange(source.mipLevel, 1, source.arrayLayer, 1);
+  const ImageState copySource{VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                              VK_ACCESS_2_TRANSFER_READ_BIT};
+  // The mask's earlier readers (steps, disturbances) and writers (uploads, copies) finish first.
+  const ImageState maskBefore = s.maskInitialized ? kAfterPasses : ImageState{};
+  detail::pipelineBarrier(vk, cmd,
+                          {detail::imageBarrier(source.image, source.state, copySource, sourceRange),
+                           detail::imageBarrier(s.mask.image, maskBefore, kCopyTarget)});
+  VkImageCopy region{};
+  region.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, source.mipLevel, source.arrayLayer, 1};
+  region.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.extent = {s.desc.width, s.desc.height, 1};
+  vk.vkCmdCopyImage(cmd, source.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, s.mask.image, kCopyTarget.layout, 1,
+                    &region);
+  detail::pipelineBarrier(vk, cmd,
+                          {detail::imageBarrier(source.image, copySource, source.state, sourceRange),
+                           detail::imageBarrier(s.mask.image, kCopyTarget, kComputeStorage)});
+  s.maskInitialized = true;
+  s.maskPending = false;  // this copy is newer than any queued host mask
+  s.obstaclesActive = true;
+  s.maskChanged = true;
+  return {};
+}
+
+// ---- queries ----------------------------------------------------------------------------------------
+
+const WaveSurface& WaveSim::surface() const { return state_->surface; }
+
+WaveBlendTarget WaveSim::blendTarget() const {
+  const State& s = *state_;
+  WaveBlendTarget target;
+  if (s.blend.image == VK_NULL_HANDLE) return target;
+  target.image = s.blend.image;
+  target.view = s.blend.view;
+  target.format = s.blend.format;
+  target.width = s.desc.width;
+  target.height = s.desc.height;
+  target.state = kBlendHandOut;
+  return target;
+}
+
+WaveStateImages WaveSim::stateImages() const {
+  const State& s = *state_;
+  WaveStateImages images;
+  images.current = s.heights[s.current].image;
+  images.previous = s.heights[1 - s.current].image;
+  images.width = s.desc.width;
+  images.height = s.desc.height;
+  images.state = kComputeStorage;
+  return images;
+}
+
+uint32_t WaveSim::nonFiniteCells() const { return state_->nonFiniteCached; }
+
+uint32_t WaveSim::nonFiniteCellsWhenIdle() const {
+  const State& s = *state_;
+  if (s.frame == 0) return 0;
+  return static_cast<const uint32_t*>(s.counterReadback.mapped)[(s.frame - 1) % s.desc.framesInFlight];
+}
+
+float WaveSim::courantSquared() const { return state_->derived.courantSquared; }
+float WaveSim::dampingPerStep() const { return state_->derived.dampingPerStep; }
+double WaveSim::stepRate() const { return state_->derived.stepRate; }
+uint64_t WaveSim::stepsRecorded() const { return state_->steps; }
+uint64_t WaveSim::framesRecorded() const { return state_->frame; }
+
+}  // namespace glint

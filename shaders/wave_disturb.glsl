@@ -1,0 +1,54 @@
+// Private to glint's wave passes: the disturbance pass, included by wave_disturb*.comp. Defining
+// GLINT_WAVE_BLEND_FORMAT (r16f or rgba16f) adds the blend image at binding 4.
+//
+// Over a rectangle of the grid: adds every queued footprint (drops, moved bodies) and the blend
+// image's red channel to h and h_prev alike (a displacement that leaves the velocity as it was),
+// clears the blend image, and holds obstacle cells at 0. Each invocation reads and writes only its own
+// texel of each image. Mirrors glint::reference::WaveReference::applyDisturbances.
+
+layout(binding = 0, r32f) uniform image2D heightA;
+layout(binding = 1, r32f) uniform image2D heightB;
+layout(binding = 2, r8ui) uniform readonly uimage2D obstacles;
+layout(binding = 3, std430) readonly buffer Footprints { WaveFootprintData footprints[]; };
+#ifdef GLINT_WAVE_BLEND_FORMAT
+layout(binding = 4, GLINT_WAVE_BLEND_FORMAT) uniform image2D blend;
+#endif
+layout(push_constant) uniform Block { WaveDisturbConstants pc; };
+
+float footprintValue(WaveFootprintData f, vec2 centre) {
+  float dx = centre.x - f.x;
+  float dy = centre.y - f.y;
+  float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
+  float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
+  float q = u * u + w * w;
+  if (!(q < 1.0)) return 0.0;
+  float t = 1.0 - q;
+  return f.scale * (t * t);
+}
+
+void main() {
+  ivec2 local = ivec2(gl_GlobalInvocationID.xy);
+  if (local.x >= int(pc.sizeX) || local.y >= int(pc.sizeY)) return;
+  ivec2 p = ivec2(pc.originX, pc.originY) + local;
+  if (!insideGrid(p)) return;
+  float blended = 0.0;
+#ifdef GLINT_WAVE_BLEND_FORMAT
+  if (pc.blend != 0u) {
+    blended = imageLoad(blend, p).r;
+    imageStore(blend, p, vec4(0.0));
+  }
+#endif
+  if (pc.obstacles != 0u && imageLoad(obstacles, p).r != 0u) {
+    imageStore(heightA, p, vec4(0.0));
+    imageStore(heightB, p, vec4(0.0));
+    return;
+  }
+  vec2 centre = vec2(p) + 0.5;
+  float delta = 0.0;
+  for (uint i = 0u; i < pc.footprintCount; ++i) delta += footprintValue(footprints[pc.firstFootprint + i], centre);
+  delta += blended;
+  if (delta != 0.0) {
+    imageStore(heightA, p, vec4(imageLoad(heightA, p).r + delta));
+    imageStore(heightB, p, vec4(imageLoad(heightB, p).r + delta));
+  }
+}

@@ -1,0 +1,115 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shader_interface.h"
+#include "wave_common.glsl"
+
+// One Verlet step of the wave equation (REFERENCE.md 1.1), one invocation per cell, in ONE dispatch for
+// every boundary mode. Reads h (heightNow) and each cell's own h_prev, and writes h_new over h_prev:
+// no invocation reads a texel of heightPrev that another one writes. A cell on an absorbing edge is
+// written by its inward neighbour, which alone knows that neighbour's new height (Mur's rule needs
+// it), so the edge cell's own invocation returns at once and never touches heightPrev.
+// Mirrors glint::reference::WaveReference::step operation by operation.
+
+layout(constant_id = kWaveSpecSpongeWidth) const int kSpongeWidth = 1;
+layout(constant_id = kWaveSpecObstacles) const bool kObstacles = false;
+
+layout(binding = 0, r32f) uniform readonly image2D heightNow;
+layout(binding = 1, r32f) uniform image2D heightPrev;
+layout(binding = 2, r8ui) uniform readonly uimage2D obstacles;
+layout(binding = 3, std430) buffer Guard { uint nonFiniteCells; } guard;
+layout(push_constant) uniform Block { WaveStepConstants pc; };
+
+const bool kAbsXMin = kEdgeXMin == kWaveBoundaryAbsorbing;
+const bool kAbsXMax = kEdgeXMax == kWaveBoundaryAbsorbing;
+const bool kAbsYMin = kEdgeYMin == kWaveBoundaryAbsorbing;
+const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
+const bool kAnySponge = kEdgeXMin == kWaveBoundarySponge || kEdgeXMax == kWaveBoundarySponge ||
+                        kEdgeYMin == kWaveBoundarySponge || kEdgeYMax == kWaveBoundarySponge;
+
+bool isObstacle(ivec2 p) { return kObstacles && imageLoad(obstacles, p).r != 0u; }
+
+float heightNeighbour(ivec2 p) {
+  if (!resolveNeighbour(p)) return 0.0;
+  return imageLoad(heightNow, p).r;
+}
+
+void spongeBand(uint mode, int distance, inout float sigma) {
+  if (mode != kWaveBoundarySponge || distance >= kSpongeWidth) return;
+  float t = float(kSpongeWidth - distance) * pc.spongeInverseWidth;
+  sigma = min(sigma, 1.0 - pc.spongeStrength * (t * t));
+}
+
+float spongeFactor(ivec2 p) {
+  float sigma = 1.0;
+  spongeBand(kEdgeXMin, p.x, sigma);
+  spongeBand(kEdgeXMax, kWidth - 1 - p.x, sigma);
+  spongeBand(kEdgeYMin, p.y, sigma);
+  spongeBand(kEdgeYMax, kHeight - 1 - p.y, sigma);
+  return sigma;
+}
+
+float updateCell(ivec2 p, float hc) {
+  if (!waveFinite(hc)) atomicAdd(guard.nonFiniteCells, 1u);
+  if (isObstacle(p)) return 0.0;
+  float hp = imageLoad(heightPrev, p).r;
+  float left, right, down, up;
+  if (p.x > 0 && p.y > 0 && p.x < kWidth - 1 && p.y < kHeight - 1) {
+    left = imageLoad(heightNow, p + ivec2(-1, 0)).r;
+    right = imageLoad(heightNow, p + ivec2(1, 0)).r;
+    down = imageLoad(heightNow, p + ivec2(0, -1)).r;
+    up = imageLoad(heightNow, p + ivec2(0, 1)).r;
+  } else {
+    left = heightNeighbour(p + ivec2(-1, 0));
+    right = heightNeighbour(p + ivec2(1, 0));
+    down = heightNeighbour(p + ivec2(0, -1));
+    up = heightNeighbour(p + ivec2(0, 1));
+  }
+  float sum = ((left + right) + down) + up;
+  float laplacian = sum - 4.0 * hc;
+  float v = (hc - hp) + pc.courantSquared * laplacian;
+  v *= pc.dampingPerStep;
+  float hn;
+  float sigma = kAnySponge ? spongeFactor(p) : 1.0;
+  if (sigma < 1.0) {
+    v *= sigma;
+    hn = (hc + v) * sigma;
+  } else {
+    hn = hc + v;
+  }
+  return waveFinite(hn) ? hn : 0.0;
+}
+
+void writeMurCell(ivec2 edge, float hIn, float inNew, float coefficient) {
+  float hEdge = imageLoad(heightNow, edge).r;
+  if (!waveFinite(hEdge)) atomicAdd(guard.nonFiniteCells, 1u);
+  float value = 0.0;
+  if (!isObstacle(edge)) {
+    value = hIn + coefficient * (inNew - hEdge);
+    if (!waveFinite(value)) value = 0.0;
+  }
+  imageStore(heightPrev, edge, vec4(value));
+}
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (!insideGrid(p)) return;
+  bool murCell = (kAbsXMin && p.x == 0) || (kAbsXMax && p.x == kWidth - 1) || (kAbsYMin && p.y == 0) ||
+                 (kAbsYMax && p.y == kHeight - 1);
+  if (murCell) return;  // written by its inward neighbour below
+
+  float hc = imageLoad(heightNow, p).r;
+  float hn = updateCell(p, hc);
+  imageStore(heightPrev, p, vec4(hn));
+
+  if (kAbsXMin && p.x == 1) writeMurCell(ivec2(0, p.y), hc, hn, pc.murCoefficient);
+  if (kAbsXMax && p.x == kWidth - 2) writeMurCell(ivec2(kWidth - 1, p.y), hc, hn, pc.murCoefficient);
+  if (kAbsYMin && p.y == 1) writeMurCell(ivec2(p.x, 0), hc, hn, pc.murCoefficient);
+  if (kAbsYMax && p.y == kHeight - 2) writeMurCell(ivec2(p.x, kHeight - 1), hc, hn, pc.murCoefficient);
+  if (kAbsXMin && kAbsYMin && p.x == 1 && p.y == 1) writeMurCell(ivec2(0, 0), hc, hn, pc.murDiagonalCoefficient);
+  if (kAbsXMax && kAbsYMin && p.x == kWidth - 2 && p.y == 1)
+    writeMurCell(ivec2(kWidth - 1, 0), hc, hn, pc.murDiagonalCoefficient);
+  if (kAbsXMin && kAbsYMax && p.x == 1 && p.y == kHeight - 2)
+    writeMurCell(ivec2(0, kHeight - 1), hc, hn, pc.murDiagonalCoefficient);
+  if (kAbsXMax && kAbsYMax && p.x == kWidth - 2 && p.y == kHeight - 2)
+    writeMurCell(ivec2(kWidth - 1, kHeight - 1), hc, hn, pc.murDiagonalCoefficient);
+}
