@@ -223,14 +223,8 @@ float WaveReference::updateCell(int32_t x, int32_t y) {
   const float laplacian = sum - 4.0f * hc;
   float v = (hc - hp) + parameters_.courantSquared * laplacian;
   v *= parameters_.dampingPerStep;
-  const float sigma = spongeFactor(x, y);
-  float hn;
-  if (sigma < 1.0f) {
-    v *= sigma;
-    hn = (hc + v) * sigma;
-  } else {
-    hn = hc + v;
-  }
+  v *= spongeFactor(x, y);
+  const float hn = hc + v;
   return finite(hn) ? hn : 0.0f;
 }
 

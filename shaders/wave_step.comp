@@ -68,14 +68,8 @@ float updateCell(ivec2 p, float hc) {
   float laplacian = sum - 4.0 * hc;
   float v = (hc - hp) + pc.courantSquared * laplacian;
   v *= pc.dampingPerStep;
-  float hn;
-  float sigma = kAnySponge ? spongeFactor(p) : 1.0;
-  if (sigma < 1.0) {
-    v *= sigma;
-    hn = (hc + v) * sigma;
-  } else {
-    hn = hc + v;
-  }
+  if (kAnySponge) v *= spongeFactor(p);
+  float hn = hc + v;
   return waveFinite(hn) ? hn : 0.0;
 }
 

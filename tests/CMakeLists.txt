@@ -13,6 +13,7 @@ add_executable(glint-tests
   self_test_kernel.cpp
   test_context.cpp
   test_volk_host.cpp
+  test_wave_oracles.cpp
   test_wave_sim.cpp
   wave_test_support.cpp
   ${GLINT_VOLK_SOURCE_DIR}/volk.c

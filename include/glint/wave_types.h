@@ -28,9 +28,11 @@ enum class WaveBoundary : uint32_t {
   // and h_in its inward neighbour; a corner where two absorbing edges meet uses its diagonal neighbour
   // with C / sqrt(2). Needs at least 3 cells across the axis.
   absorbing = 3,
-  // A band of spongeWidth cells along the edge damps velocity and height by
+  // A band of spongeWidth cells along the edge multiplies the velocity by
   // sigma(d) = 1 - spongeStrength * ((W - d) / W)^2 per step (d = cells from the edge, W = spongeWidth);
-  // beyond the band the edge is reflective. Absorbs at every angle, at the cost of the band's cells.
+  // beyond the band the edge is reflective. Absorbs at every angle, at the cost of the band's cells, and
+  // keeps the mean level. Only the velocity is damped: damping the height too makes the band a stiffer
+  // medium that reflects (measured: 42% of a pulse's energy back with a 24-cell band, 1.5% without).
   sponge = 4,
 };
 

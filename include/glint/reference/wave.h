@@ -8,7 +8,7 @@
 // One step, for every cell that is not an obstacle and not on an absorbing edge:
 //     L     = (left + right) + down + up - 4 h          (neighbours beyond an edge per WaveBoundary)
 //     v     = ((h - h_prev) + k L) * d                  (damping after the acceleration)
-//     h_new = h + v                                      (sponge band: v *= sigma, then h_new *= sigma)
+//     h_new = h + v                                      (in a sponge band v is also multiplied by sigma)
 // Obstacle cells stay 0 (their neighbours see a fixed wall). A cell on an absorbing edge follows
 // Mur's rule from its inward neighbour's old and new heights (see WaveBoundary::absorbing).
 // Guard: every cell whose current height is not finite is counted, and any new height that is not
