@@ -15,6 +15,7 @@ add_executable(glint-tests
   test_volk_host.cpp
   test_wave_oracles.cpp
   test_wave_sim.cpp
+  test_wave_sim_errors.cpp
   wave_test_support.cpp
   ${GLINT_VOLK_SOURCE_DIR}/volk.c
 )

@@ -1,0 +1,438 @@
+// WaveSim's contract at its edges: bad descriptions and bad calls are clear errors (or documented
+// clamps), a failed create leaves nothing behind, the non-finite guard, and the frame-time accumulator.
+#include <glint/reference/wave.h>
+#include <glint/wave_sim.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "context_state.h"
+#include "gpu.h"
+#include "wave_test_support.h"
+
+using namespace glint;
+
+namespace {
+
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+const float kInf = std::numeric_limits<float>::infinity();
+
+void expectError(const WaveSimDesc& desc, ErrorCode code, std::initializer_list<const char*> fragments) {
+  Result<WaveSim> sim = WaveSim::create(test::context(), desc);
+  REQUIRE_FALSE(sim.ok());
+  INFO(sim.message());
+  CHECK(sim.status().code() == code);
+  for (const char* fragment : fragments) CHECK(sim.message().find(fragment) != std::string::npos);
+}
+
+void expectError(const Status& status, std::initializer_list<const char*> fragments) {
+  REQUIRE_FALSE(status.ok());
+  INFO(status.message());
+  for (const char* fragment : fragments) CHECK(status.message().find(fragment) != std::string::npos);
+}
+
+// Counts the host allocations Vulkan makes through the callbacks and fails the n-th one on request.
+struct CountingAllocator {
+  int64_t live = 0;
+  int64_t calls = 0;
+  int64_t failAt = -1;
+  VkAllocationCallbacks callbacks{};
+
+  struct Header {
+    size_t size;
+    size_t offset;
+  };
+
+  static void* allocate(void* user, size_t size, size_t alignment, VkSystemAllocationScope) {
+    auto* self = static_cast<CountingAllocator*>(user);
+    if (self->calls++ == self->failAt) return nullptr;
+    alignment = std::max(alignment, alignof(Header));
+    const size_t offset = ((sizeof(Header) + alignment - 1) / alignment) * alignment;
+    auto* base = static_cast<char*>(std::malloc(size + offset));
+    if (base == nullptr) return nullptr;
+    char* user_pointer = base + offset;
+    reinterpret_cast<Header*>(user_pointer)[-1] = {size, offset};
+    ++self->live;
+    return user_pointer;
+  }
+  static void release(void* user, void* memory) {
+    if (memory == nullptr) return;
+    auto* self = static_cast<CountingAllocator*>(user);
+    const Header header = static_cast<Header*>(memory)[-1];
+    std::free(static_cast<char*>(memory) - header.offset);
+    --self->live;
+  }
+  static void* reallocate(void* user, void* original, size_t size, size_t alignment, VkSystemAllocationScope scope) {
+    if (original == nullptr) return allocate(user, size, alignment, scope);
+    if (size == 0) {
+      release(user, original);
+      return nullptr;
+    }
+    void* fresh = allocate(user, size, alignment, scope);
+    if (fresh == nullptr) return nullptr;
+    std::memcpy(fresh, original, std::min(size, static_cast<Header*>(original)[-1].size));
+    release(user, original);
+    return fresh;
+  }
+
+  CountingAllocator() {
+    callbacks.pUserData = this;
+    callbacks.pfnAllocation = &allocate;
+    callbacks.pfnReallocation = &reallocate;
+    callbacks.pfnFree = &release;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("WaveSim rejects bad descriptions with messages that name the field and value", "[wave][errors]") {
+  test::GpuTest gpu;
+  const uint32_t maxSize = test::context().limits().maxImageDimension2D;
+  WaveSimDesc desc;
+  desc.width = 0;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.width = 0", "from 2 to"});
+  desc = {};
+  desc.height = 1;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.height = 1"});
+  desc = {};
+  desc.width = maxSize + 1;
+  expectError(desc, ErrorCode::invalidArgument, {("WaveSimDesc.width = " + std::to_string(maxSize + 1)).c_str(),
+                                                 std::to_string(maxSize).c_str(), "maxImageDimension2D"});
+
+  desc = {};
+  desc.courantSquared = 0.6f;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.courantSquared = 0.6", "largest allowed value is 0.5"});
+  desc.courantSquared = -0.1f;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.courantSquared = -0.1"});
+  desc.courantSquared = kNaN;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.courantSquared = nan"});
+
+  // k from physics: (4 / (60 * 0.05))^2 = 1.78; c <= sqrt(0.5) * 0.05 * 60 = 2.12 m/s, or rate >= 113 Hz.
+  desc = {};
+  desc.waveSpeed = 4.0f;
+  desc.cellSize = 0.05f;
+  desc.stepRate = 60.0f;
+  expectError(desc, ErrorCode::invalidArgument,
+              {"k = (waveSpeed / (stepRate * cellSize))^2 = (4 / (60 * 0.05))^2 = 1.77778", "stability bound 0.5",
+               "largest allowed waveSpeed is 2.12132 m/s", "113.137 Hz", "raiseStepRateForStability"});
+
+  const struct {
+    float WaveSimDesc::*field;
+    const char* name;
+    float value;
+  } floats[] = {{&WaveSimDesc::cellSize, "WaveSimDesc.cellSize = nan", kNaN},
+                {&WaveSimDesc::cellSize, "WaveSimDesc.cellSize = 0", 0.0f},
+                {&WaveSimDesc::waveSpeed, "WaveSimDesc.waveSpeed = nan", kNaN},
+                {&WaveSimDesc::waveSpeed, "WaveSimDesc.waveSpeed = inf", kInf},
+                {&WaveSimDesc::dampingPerSecond, "WaveSimDesc.dampingPerSecond = nan", kNaN},
+                {&WaveSimDesc::dampingPerSecond, "WaveSimDesc.dampingPerSecond = -1", -1.0f},
+                {&WaveSimDesc::stepRate, "WaveSimDesc.stepRate = nan", kNaN},
+                {&WaveSimDesc::stepRate, "WaveSimDesc.stepRate = inf", kInf},
+                {&WaveSimDesc::stepRate, "WaveSimDesc.stepRate = 0", 0.0f}};
+  for (const auto& f : floats) {
+    desc = {};
+    desc.*f.field = f.value;
+    expectError(desc, ErrorCode::invalidArgument, {f.name});
+  }
+
+  desc = {};
+  desc.edges.xMin = WaveBoundary::periodic;
+  expectError(desc, ErrorCode::invalidArgument, {"xMin = periodic", "xMax = reflective", "both edges"});
+  desc = {};
+  desc.edges.yMax = WaveBoundary::absorbing;
+  desc.height = 2;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.height = 2", "absorbing", "3 cells"});
+  desc = {};
+  desc.edges = WaveEdges::all(WaveBoundary::sponge);
+  desc.width = 20;
+  desc.spongeWidth = 11;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.spongeWidth = 11", "width 20"});
+  desc.spongeWidth = 4;
+  desc.spongeStrength = kNaN;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.spongeStrength = nan"});
+  desc = {};
+  desc.edges.xMax = static_cast<WaveBoundary>(9);
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.edges.xMax = 9"});
+
+  desc = {};
+  desc.framesInFlight = 0;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.framesInFlight = 0"});
+  desc = {};
+  desc.maxStepsPerFrame = 0;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.maxStepsPerFrame = 0"});
+  desc = {};
+  desc.blendFormat = VK_FORMAT_R8_UNORM;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.blendFormat = 9"});
+  desc = {};
+  desc.publishedState.layout = VK_IMAGE_LAYOUT_UNDEFINED;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.publishedState.layout = 0"});
+
+  // The largest grid the device allows is fine, in either direction.
+  desc = {};
+  desc.width = maxSize;
+  desc.height = 2;
+  GLINT_REQUIRE_OK(WaveSim::create(test::context(), desc));
+}
+
+TEST_CASE("WaveSim can raise its step rate to stay stable, when asked", "[wave][errors]") {
+  test::GpuTest gpu;
+  WaveSimDesc desc;
+  desc.waveSpeed = 4.0f;
+  desc.cellSize = 0.05f;
+  desc.stepRate = 60.0f;
+  desc.raiseStepRateForStability = true;
+  Result<WaveSim> sim = WaveSim::create(test::context(), desc);
+  GLINT_REQUIRE_OK(sim);
+  // ceil(sqrt(1.78 / 0.49)) = 2: 120 Hz, k = (4 / (120 * 0.05))^2 = 0.444.
+  CHECK(sim->stepRate() == 120.0);
+  CHECK(sim->courantSquared() == Approx(4.0 / 9.0).epsilon(1e-6));
+  CHECK(sim->courantSquared() <= kSafeCourantSquared);
+}
+
+TEST_CASE("a failed WaveSim::create leaves nothing allocated", "[wave][errors]") {
+  // A device of its own without the validation layer, which reports every VK_ERROR_OUT_OF_HOST_MEMORY
+  // (here on purpose); the allocation count below is the check.
+  Result<HeadlessDevice> device = HeadlessDevice::create({});
+  GLINT_REQUIRE_OK(device);
+  CountingAllocator counter;
+  ContextDesc contextDesc = device->contextDesc();
+  contextDesc.allocator = &counter.callbacks;
+  Result<Context> context = Context::create(contextDesc);
+  GLINT_REQUIRE_OK(context);
+  WaveSimDesc desc;
+  desc.width = 40;
+  desc.height = 24;
+  desc.edges = WaveEdges::all(WaveBoundary::absorbing);
+  desc.blendFormat = VK_FORMAT_R16_SFLOAT;
+  // Fail each host allocation Vulkan makes during create in turn, until create succeeds.
+  int failures = 0;
+  for (int64_t failAt = 0;; ++failAt) {
+    counter.calls = 0;
+    counter.failAt = failAt;
+    Result<WaveSim> sim = WaveSim::create(context.value(), desc);
+    if (sim.ok()) break;
+    ++failures;
+    INFO("allocation " << failAt << " failed: " << sim.message());
+    REQUIRE(sim.status().code() == ErrorCode::outOfMemory);
+    REQUIRE(counter.live == 0);
+    REQUIRE(failAt < 10000);
+  }
+  counter.failAt = -1;
+  std::printf("WaveSim::create failed cleanly at each of its %d host allocations\n", failures);
+  CHECK(failures > 10);
+  CHECK(counter.live == 0);  // the successful one was destroyed at the end of its scope too
+}
+
+TEST_CASE("WaveSim rejects bad calls: masks, drops, bodies and states that do not fit", "[wave][errors]") {
+  test::GpuTest gpu;
+  WaveSimDesc desc;
+  desc.width = 32;
+  desc.height = 20;
+  desc.maxDropsPerFrame = 2;
+  desc.maxBodies = 1;
+  Result<WaveSim> created = WaveSim::create(test::context(), desc);
+  GLINT_REQUIRE_OK(created);
+  WaveSim& sim = created.value();
+
+  std::vector<uint8_t> mask(32 * 19);
+  expectError(sim.setObstacles(mask), {"608 bytes", "32 x 20", "640"});
+  expectError(sim.addDrop({-0.5f, 3.0f, 2.0f, 0.1f}), {"(-0.5, 3)", "outside the 32 x 20 grid"});
+  expectError(sim.addDrop({10.0f, 20.5f, 2.0f, 0.1f}), {"(10, 20.5)", "outside"});
+  expectError(sim.addDrop({kNaN, 3.0f, 2.0f, 0.1f}), {"not finite"});
+  expectError(sim.addDrop({3.0f, 3.0f, 0.0f, 0.1f}), {"radius = 0"});
+  expectError(sim.addDrop({3.0f, 3.0f, 2.0f, kInf}), {"amplitude = inf"});
+  GLINT_REQUIRE_OK(sim.addDrop({32.0f, 20.0f, 2.0f, 0.1f}));  // the far corner is still in the grid
+  GLINT_REQUIRE_OK(sim.addDrop({0.0f, 0.0f, 2.0f, 0.1f}));
+  expectError(sim.addDrop({5.0f, 5.0f, 2.0f, 0.1f}), {"2 drops already queued", "maxDropsPerFrame = 2"});
+  expectError(sim.setBody(1, {}), {"index = 1", "maxBodies = 1"});
+  expectError(sim.setBody(0, {5.0f, 5.0f, kNaN, 3.0f, 1.0f, 0.1f}), {"heading = nan"});
+  expectError(sim.setBody(0, {5.0f, 5.0f, 0.0f, 0.0f, 1.0f, 0.1f}), {"halfLength = 0"});
+  expectError(sim.setBody(0, {50.0f, 5.0f, 0.0f, 2.0f, 1.0f, 0.1f}), {"(50, 5)", "outside"});
+  expectError(sim.removeBody(3), {"index = 3"});
+  std::vector<float> heights(32 * 20, 0.0f);
+  expectError(sim.setState(std::span(heights).first(100)), {"100 heights", "640"});
+  heights[45] = kNaN;
+  expectError(sim.setState(heights), {"height[45]", "cell 13, 1", "nan"});
+  heights[45] = 0.0f;
+  expectError(sim.setState(heights, std::span(heights).first(3)), {"3 previous heights"});
+
+  WaveObstacleImage image;
+  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.image"});
+  image.image = sim.surface().image;  // any handle: the checks come first
+  image.format = VK_FORMAT_R32_SFLOAT;
+  image.width = 32;
+  image.height = 20;
+  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.format = 100", "one-byte"});
+  image.format = VK_FORMAT_R8_UNORM;
+  image.width = 31;
+  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"31 x 20", "the grid is 32 x 20"});
+
+  // The object still works after all that: the two queued drops land.
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { CHECK(sim.record(cmd, kNaN) == 0); }));
+  CHECK(test::maxAbs(test::readState(sim).current) > 0.05);
+}
+
+TEST_CASE("a non-finite cell is reset to 0, counted once on the GPU, and does not spread", "[wave][guard]") {
+  test::GpuTest gpu;
+  WaveSimDesc desc;
+  desc.width = 40;
+  desc.height = 30;
+  desc.courantSquared = 0.3f;
+  desc.edges = {WaveBoundary::absorbing, WaveBoundary::reflective, WaveBoundary::sponge, WaveBoundary::fixed};
+  desc.spongeWidth = 5;
+  desc.blendFormat = VK_FORMAT_R16_SFLOAT;
+  Result<WaveSim> created = WaveSim::create(test::context(), desc);
+  GLINT_REQUIRE_OK(created);
+  WaveSim& sim = created.value();
+  reference::WaveReference cpu(test::referenceParameters(sim, desc));
+  std::vector<float> h = test::randomField(desc.width, desc.height, 21, 1.0f);
+  GLINT_REQUIRE_OK(sim.setState(h));
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim.recordSteps(cmd, 0); }));
+
+  // Bad values straight into the state: a NaN inside, an infinity on the absorbing edge.
+  const size_t inside = 10 * desc.width + 12, onEdge = 17 * desc.width + 0;
+  std::vector<float> bad = h;
+  bad[inside] = std::numeric_limits<float>::quiet_NaN();
+  bad[onEdge] = -std::numeric_limits<float>::infinity();
+  const WaveStateImages images = sim.stateImages();
+  ImageRegion region;
+  region.image = images.current;
+  region.format = images.format;
+  region.width = desc.width;
+  region.height = desc.height;
+  region.state = images.state;
+  GLINT_REQUIRE_OK(test::device().writeImage(region, std::as_bytes(std::span(bad)), images.state));
+  cpu.setState(bad, h);
+
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim.recordSteps(cmd, 3); }));
+  cpu.step(3);
+  test::HeightField field = test::readState(sim);
+  for (size_t i = 0; i < field.current.size(); ++i) {
+    REQUIRE(std::isfinite(field.current[i]));
+    REQUIRE(std::isfinite(field.previous[i]));
+  }
+  CHECK(sim.nonFiniteCellsWhenIdle() == 2);
+  CHECK(cpu.nonFiniteCells() == 2);
+  CHECK(test::maxAbsDifference(field.current, cpu.heights()) == 0);
+  CHECK(test::maxAbs(field.current) < 2.0);  // no blow-up where the bad values were
+
+  // An infinity drawn into the blend image is caught the same way.
+  const WaveBlendTarget target = sim.blendTarget();
+  std::vector<uint16_t> splash(desc.width * desc.height, 0);
+  splash[5 * desc.width + 30] = 0x7C00;  // +inf in fp16
+  region.image = target.image;
+  region.format = target.format;
+  region.state = target.state;
+  GLINT_REQUIRE_OK(test::device().writeImage(region, std::as_bytes(std::span(splash)), target.state));
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim.recordSteps(cmd, 2); }));
+  field = test::readState(sim);
+  for (float v : field.current) REQUIRE(std::isfinite(v));
+  CHECK(sim.nonFiniteCellsWhenIdle() == 3);
+
+  // The frame-loop query lags by framesInFlight records and never stalls.
+  CHECK(sim.nonFiniteCells() < 3);
+  for (uint32_t i = 0; i < desc.framesInFlight; ++i)
+    GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim.recordSteps(cmd, 0); }));
+  CHECK(sim.nonFiniteCells() == 3);
+}
+
+namespace {
+
+struct Messages {
+  std::vector<std::string> texts;
+  static void receive(MessageSeverity, const char* message, void* user) {
+    static_cast<Messages*>(user)->texts.push_back(message);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("record runs fixed steps from an accumulator, capped per frame", "[wave]") {
+  test::GpuTest gpu;
+  Messages messages;
+  ContextDesc contextDesc = test::device().contextDesc();
+  contextDesc.messageCallback = &Messages::receive;
+  contextDesc.messageUserData = &messages;
+  Result<Context> context = Context::create(contextDesc);
+  GLINT_REQUIRE_OK(context);
+  WaveSimDesc desc;
+  desc.width = 16;
+  desc.height = 16;
+  desc.stepRate = 60.0f;
+  desc.maxStepsPerFrame = 4;
+  Result<WaveSim> created = WaveSim::create(context.value(), desc);
+  GLINT_REQUIRE_OK(created);
+  WaveSim& sim = created.value();
+  std::vector<uint32_t> steps;
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) {
+    for (int i = 0; i < 60; ++i) steps.push_back(sim.record(cmd, 1.0 / 60.0));       // one each
+    for (int i = 0; i < 12; ++i) steps.push_back(sim.record(cmd, 1.0 / 144.0));      // 144 Hz display
+    steps.push_back(sim.record(cmd, 0.5));                                            // a hitch: capped
+    steps.push_back(sim.record(cmd, -1.0));                                           // clamped to 0
+    steps.push_back(sim.record(cmd, std::numeric_limits<double>::infinity()));        // clamped to 0
+  }));
+  uint32_t total = 0;
+  for (int i = 0; i < 60; ++i) total += steps[i];
+  CHECK(total == 60);
+  uint32_t at144 = 0;
+  for (int i = 60; i < 72; ++i) {
+    CHECK(steps[i] <= 1);
+    at144 += steps[i];
+  }
+  CHECK(at144 == 5);  // 12 / 144 s = 5 steps of 1/60 s (0 s left over)
+  CHECK(steps[72] == 4);
+  CHECK(steps[73] == 0);
+  CHECK(steps[74] == 0);
+  CHECK(sim.stepsRecorded() == 69);
+  CHECK(sim.framesRecorded() == 75);
+  REQUIRE(messages.texts.size() == 1);
+  CHECK(messages.texts[0].find("maxStepsPerFrame = 4") != std::string::npos);
+}
+
+TEST_CASE("a drop is the stated bump and a moving body conserves the volume", "[wave][oracle]") {
+  test::GpuTest gpu;
+  WaveSimDesc desc;
+  desc.width = 64;
+  desc.height = 64;
+  desc.courantSquared = 0.4f;
+  Result<WaveSim> created = WaveSim::create(test::context(), desc);
+  GLINT_REQUIRE_OK(created);
+  WaveSim& sim = created.value();
+
+  // amplitude * (1 - (r / radius)^2)^2, centred on cell (20, 10)'s centre, as a displacement at rest.
+  GLINT_REQUIRE_OK(sim.addDrop({20.5f, 10.5f, 4.0f, 0.3f}));
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim.recordSteps(cmd, 0); }));
+  test::HeightField field = test::readState(sim);
+  auto at = [&](const std::vector<float>& v, int x, int y) { return v[size_t(y) * desc.width + x]; };
+  CHECK(at(field.current, 20, 10) == Approx(0.3f).epsilon(1e-6));
+  CHECK(at(field.current, 22, 10) == Approx(0.3 * 0.75 * 0.75).epsilon(1e-6));  // r = 2
+  CHECK(at(field.current, 23, 13) == Approx(0.3 * std::pow(1 - 18.0 / 16.0, 2) * 0).margin(1e-9));  // r > 4
+  CHECK(at(field.current, 24, 10) == 0.0f);  // r = 4: on the rim
+  CHECK(field.previous == field.current);    // no velocity
+  const double dropVolume = test::sum(field.current);
+  CHECK(dropVolume == Approx(0.3 * 3.14159265 * 16 / 3).epsilon(0.02));
+
+  // A boat sailing a circle for 120 frames: the water's total stays what the drop gave it.
+  const WaveBody shape{32.0f, 32.0f, 0.0f, 6.0f, 2.5f, 0.3f};
+  const double boatVolume = shape.depth * 3.14159265 * shape.halfLength * shape.halfWidth / 3;
+  // One submit per frame: the frame's footprints live in its ring slot until the GPU has run it.
+  for (int frame = 0; frame < 120; ++frame) {
+    WaveBody pose = shape;
+    const float angle = 0.05f * float(frame);
+    pose.x = 32.0f + 15.0f * std::cos(angle);
+    pose.y = 32.0f + 15.0f * std::sin(angle);
+    pose.heading = angle + 1.5707963f;
+    GLINT_REQUIRE_OK(sim.setBody(0, pose));
+    GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim.recordSteps(cmd, 2); }));
+  }
+  field = test::readState(sim);
+  const double volume = test::sum(field.current);
+  std::printf("moving body: volume %.6g before, %.6g after 120 moves (boat volume %.4g, relative change %.2g)\n",
+              dropVolume, volume, boatVolume, std::abs(volume - dropVolume) / boatVolume);
+  CHECK(std::abs(volume - dropVolume) < 1e-4 * boatVolume);
+  CHECK(test::maxAbs(field.current) > 0.05 * shape.depth);  // it did make waves
+}
