@@ -126,11 +126,12 @@ VkRenderPass createOverlayPass(VkDevice device, VkFormat format) {
   return pass;
 }
 
+// Starts where glint-water's fixed camera is (pond::PondFrame's defaults).
 struct OrbitCamera {
   float yaw = 0.0f;     // radians around +y; 0 looks along -z
-  float pitch = 0.46f;  // radians above the horizon
-  float distance = 2.3f;
-  glm::vec3 target{0.0f, -0.12f, 0.05f};
+  float pitch = 0.56f;  // radians above the horizon
+  float distance = 2.13f;
+  glm::vec3 target{0.0f, -0.18f, -0.05f};
   glm::vec3 position() const {
     return target + distance * glm::vec3(std::sin(yaw) * std::cos(pitch), std::sin(pitch), std::cos(yaw) * std::cos(pitch));
   }
@@ -180,7 +181,6 @@ void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
 }
 
 void onCursor(GLFWwindow* window, double x, double y) {
-  ImGui_ImplGlfw_CursorPosCallback(window, x, y);
   if (!g_input->dragging) return;
   const double dx = x - g_input->lastX, dy = y - g_input->lastY;
   if (std::abs(dx) + std::abs(dy) > 2) g_input->moved = true;
@@ -370,6 +370,7 @@ int main(int argc, char** argv) {
       ImGui_ImplGlfw_NewFrame();
       ImGui::NewFrame();
       ImGui::SetNextWindowPos(ImVec2(10, 10), ImGuiCond_Once);
+      ImGui::SetNextWindowCollapsed(swapchain.extent.width < 900, ImGuiCond_Once);  // small windows: the water first
       ImGui::Begin("glint WaveSim");
       ImGui::Text("%s", gpu.deviceName().c_str());
       ImGui::Text("GPU ms: simulation %.3f  publish %.3f  draw %.2f", times.simulation, times.publish, times.draw);

@@ -337,7 +337,7 @@ struct WaveSim::State {
   bool disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateUploaded);
   void runSteps(VkCommandBuffer cmd, uint32_t count);
   void publishSurface(VkCommandBuffer cmd);
-  void recordFrame(VkCommandBuffer cmd, uint32_t count);
+  void recordFrame(VkCommandBuffer cmd, uint32_t count, const WaveTimestamps* timestamps);
 };
 
 Status WaveSim::State::createResources() {
@@ -740,8 +740,14 @@ void WaveSim::State::publishSurface(VkCommandBuffer cmd) {
   detail::pipelineBarrier(vk, cmd, std::span(&toReaders, 1));
 }
 
-void WaveSim::State::recordFrame(VkCommandBuffer cmd, uint32_t count) {
+void WaveSim::State::recordFrame(VkCommandBuffer cmd, uint32_t count, const WaveTimestamps* timestamps) {
   const detail::VulkanFunctions& vk = context->vk;
+  auto stamp = [&](uint32_t offset) {
+    if (timestamps != nullptr && timestamps->pool != VK_NULL_HANDLE)
+      vk.vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, timestamps->pool,
+                              timestamps->firstQuery + offset);
+  };
+  stamp(0);
   const uint32_t slot = uint32_t(frame % desc.framesInFlight);
   // This slot was last written by the record framesInFlight frames ago, which has completed.
   if (frame >= desc.framesInFlight) nonFiniteCached = static_cast<const uint32_t*>(counterReadback.mapped)[slot];
@@ -764,7 +770,9 @@ void WaveSim::State::recordFrame(VkCommandBuffer cmd, uint32_t count) {
   const bool disturbed = disturbances(cmd, slot, stateReplaced);
   if (disturbed && count > 0) detail::computeToComputeBarrier(vk, cmd);
   runSteps(cmd, count);
+  stamp(1);
   if (first || disturbed || stateReplaced || count > 0) publishSurface(cmd);
+  stamp(2);
 
   // The counter: the steps' atomics, then a copy into this frame's read-back slot for the host.
   const VkMemoryBarrier2 counted = detail::memoryBarrier(
@@ -780,7 +788,7 @@ void WaveSim::State::recordFrame(VkCommandBuffer cmd, uint32_t count) {
   ++frame;
 }
 
-uint32_t WaveSim::record(VkCommandBuffer cmd, double frameSeconds) {
+uint32_t WaveSim::record(VkCommandBuffer cmd, double frameSeconds, const WaveTimestamps* timestamps) {
   State& s = *state_;
   if (!std::isfinite(frameSeconds) || frameSeconds < 0) frameSeconds = 0;
   s.accumulator += frameSeconds;
@@ -801,11 +809,13 @@ uint32_t WaveSim::record(VkCommandBuffer cmd, double frameSeconds) {
     count = uint32_t(due);
     s.accumulator = std::max(0.0, s.accumulator - double(count) / s.derived.stepRate);
   }
-  s.recordFrame(cmd, count);
+  s.recordFrame(cmd, count, timestamps);
   return count;
 }
 
-void WaveSim::recordSteps(VkCommandBuffer cmd, uint32_t steps) { state_->recordFrame(cmd, steps); }
+void WaveSim::recordSteps(VkCommandBuffer cmd, uint32_t steps, const WaveTimestamps* timestamps) {
+  state_->recordFrame(cmd, steps, timestamps);
+}
 
 // ---- host-side queues -------------------------------------------------------------------------------
 

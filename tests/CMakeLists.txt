@@ -63,6 +63,7 @@ set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRO
 
 # The water demo, checked the way a person would look at it (label `water`).
 if(TARGET glint-water)
+  find_package(CLI11 CONFIG REQUIRED)
   add_executable(water-check water_check.cpp)
   target_link_libraries(water-check PRIVATE pond glint::io CLI11::CLI11)
   add_test(NAME water.frames_and_wake

@@ -56,14 +56,14 @@ PondRenderer::PondRenderer(glint::HeadlessDevice& uploader, const PondRendererDe
   boatVertices_ = objects_.createBuffer(hull.size() * sizeof(float), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, bytesOf(hull));
   boatVertexCount_ = uint32_t(hull.size() / 6);
 
-  // The terrain height field, once, as R16F (linear filtering of R16F is guaranteed).
-  terrain_ = objects_.createImage(VK_FORMAT_R16_SFLOAT, {desc.terrainSize, desc.terrainSize},
+  // The terrain (height, rock), once, as RG16F (linear filtering of it is guaranteed).
+  terrain_ = objects_.createImage(VK_FORMAT_R16G16_SFLOAT, {desc.terrainSize, desc.terrainSize},
                                   VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
   std::vector<uint16_t> heights;
   for (float h : sampleTerrain(desc.terrainSize)) heights.push_back(glm::packHalf1x16(h));
   glint::ImageRegion region;
   region.image = terrain_.image;
-  region.format = VK_FORMAT_R16_SFLOAT;
+  region.format = VK_FORMAT_R16G16_SFLOAT;
   region.width = region.height = desc.terrainSize;
   glint::Status uploaded = uploader.writeImage(region, bytesOf(heights), glint::kSampledByVertexAndFragment);
   if (!uploaded) throw std::runtime_error(uploaded.message());

@@ -31,9 +31,9 @@ struct PondRendererDesc {
 };
 
 struct PondFrame {
-  glm::vec3 cameraPosition{0.0f, 1.05f, 2.05f};
-  glm::vec3 cameraTarget{0.0f, -0.12f, 0.05f};
-  float verticalFovDegrees = 48.0f;
+  glm::vec3 cameraPosition{0.0f, 0.95f, 1.75f};
+  glm::vec3 cameraTarget{0.0f, -0.18f, -0.05f};
+  float verticalFovDegrees = 50.0f;
   float seconds = 0.0f;
   BoatPose boat{};
   bool showBoat = true;
@@ -42,7 +42,7 @@ struct PondFrame {
 
 // The camera's view-projection (Vulkan clip space: y down, depth 0..1).
 glm::mat4 viewProjection(glm::vec3 cameraPosition, glm::vec3 cameraTarget, VkExtent2D extent,
-                         float verticalFovDegrees = 48.0f);
+                         float verticalFovDegrees = 50.0f);
 
 class PondRenderer {
  public:

@@ -27,7 +27,7 @@ constexpr Rock kRocks[] = {
 
 }  // namespace
 
-float terrainHeight(glm::vec2 p) {
+TerrainPoint terrainAt(glm::vec2 p) {
   // A bowl: deepest in the middle, rising to banks above the water near the edges of the square, and
   // level land beyond them.
   const float edge = std::min(kHalfExtent - std::abs(p.x), kHalfExtent - std::abs(p.y));
@@ -39,24 +39,28 @@ float terrainHeight(glm::vec2 p) {
   height = glm::mix(height, -0.30f + 0.42f * smoothstep(0.35f, 1.0f, p.x), beach);
   // Ripples in the sand, so that refraction has something to bend.
   height += 0.012f * std::sin(p.x * 23.0f + 1.3f * std::sin(p.y * 9.0f)) * smoothstep(0.0f, 0.3f, edge);
-  // Rounded boulders: a flattened dome over a skirt that meets the floor smoothly.
+  // Rounded boulders: a dome over a skirt that meets the floor smoothly.
+  float rockAmount = 0.0f;
   for (const Rock& rock : kRocks) {
     const float d = glm::length(p - rock.centre) / rock.radius;
     const float base = glm::length(p - rock.centre) / (3.5f * rock.radius);
     height = std::max(height, height + (rock.height - 0.01f - height) * std::exp(-base * base * 3.0f));
     if (d < 1.0f) height = std::max(height, rock.height * std::sqrt(1.0f - d * d));
+    rockAmount = std::max(rockAmount, 1.0f - smoothstep(1.2f, 2.6f, d));
   }
-  return height;
+  return {height, rockAmount};
 }
 
 std::vector<float> sampleTerrain(uint32_t size) {
-  std::vector<float> heights(size_t(size) * size);
+  std::vector<float> texels;
+  texels.reserve(size_t(size) * size * 2);
   for (uint32_t j = 0; j < size; ++j)
     for (uint32_t i = 0; i < size; ++i) {
       const glm::vec2 uv((float(i) + 0.5f) / float(size), (float(j) + 0.5f) / float(size));
-      heights[size_t(j) * size + i] = terrainHeight((uv * 2.0f - 1.0f) * kTerrainHalfExtent);
+      const TerrainPoint point = terrainAt((uv * 2.0f - 1.0f) * kTerrainHalfExtent);
+      texels.insert(texels.end(), {point.height, point.rock});
     }
-  return heights;
+  return texels;
 }
 
 std::vector<uint8_t> obstacleMask(uint32_t width, uint32_t height) {
@@ -70,8 +74,9 @@ std::vector<uint8_t> obstacleMask(uint32_t width, uint32_t height) {
 }
 
 BoatPose boatPose(float seconds) {
-  // A tilted ellipse through the open water, once every 24 seconds.
-  const float speed = 2.0f * 3.14159265f / 24.0f;
+  // An ellipse through the open water, once every 8 seconds: about 0.29 units per second, faster than
+  // the ripples run (PondSimulationDesc::waveSpeed), so the boat leaves a V-shaped wake behind it.
+  const float speed = 2.0f * 3.14159265f / 8.0f;
   const float a = seconds * speed;
   const glm::vec2 radii(0.42f, 0.30f);
   const glm::vec2 centre(-0.08f, 0.05f);

@@ -15,11 +15,16 @@ inline constexpr float kHalfExtent = 1.0f;         // the water square is 2 x 2 
 inline constexpr float kTerrainHalfExtent = 1.6f;  // the land around it reaches further
 inline constexpr float kWaterLevel = 0.0f;
 
-// Terrain height (world units) at a point of the square.
-float terrainHeight(glm::vec2 xz);
+// Terrain height (world units) at a point of the square, and how much of it is rock (0..1).
+struct TerrainPoint {
+  float height;
+  float rock;
+};
+TerrainPoint terrainAt(glm::vec2 xz);
+inline float terrainHeight(glm::vec2 xz) { return terrainAt(xz).height; }
 
 // The terrain sampled at texel centres of a size x size grid over [-kTerrainHalfExtent,
-// kTerrainHalfExtent]^2, row by row (z outer).
+// kTerrainHalfExtent]^2, row by row (z outer): height and rock, interleaved.
 std::vector<float> sampleTerrain(uint32_t size);
 
 // 1 where the terrain reaches the water surface (a fixed cell for the simulation), else 0; a

@@ -71,7 +71,7 @@ uint32_t PondSimulation::record(VkCommandBuffer cmd, float frameSeconds, float s
       addDrop(xz * kHalfExtent * 0.95f, strength);
     }
   }
-  pose_ = boatPose(seconds);
+  pose_ = pond::boatPose(seconds);
   if (boat_) {
     const glm::vec2 cell = toCells(pose_.position);
     const float cellsPerUnit = float(desc_.gridSize) / (2.0f * kHalfExtent);
@@ -81,7 +81,7 @@ uint32_t PondSimulation::record(VkCommandBuffer cmd, float frameSeconds, float s
     body.heading = std::atan2(pose_.heading.y, pose_.heading.x);
     body.halfLength = 0.5f * kBoatLength * cellsPerUnit;
     body.halfWidth = 0.5f * kBoatBeam * cellsPerUnit;
-    body.depth = 0.03f;
+    body.depth = 0.04f;
     orDie(sim_->setBody(0, body));
   }
   return sim_->record(cmd, frameSeconds, timestamps);

@@ -17,7 +17,7 @@ namespace pond {
 struct PondSimulationDesc {
   uint32_t gridSize = 128;      // cells per side over the 2 x 2 water square
   uint32_t framesInFlight = 2;
-  float waveSpeed = 1.0f;       // world units per second
+  float waveSpeed = 0.18f;      // world units per second: ripples on a pond, slower than the boat
   float stepRate = 120.0f;      // two steps per 60 Hz frame, as in the seed
   float dampingPerSecond = 0.25f;
   float rainPerSecond = 5.0f;   // drops per second while it rains

@@ -148,6 +148,15 @@ struct WaveObstacleImage {
   ImageState state;  // its state now; recordObstacleCopy leaves it in this state again
 };
 
+// Optional GPU timestamps around what record() does, for the engine's profiler: record() writes
+// query firstQuery at its start, firstQuery + 1 when the disturbances and steps are done (the
+// simulation) and firstQuery + 2 when the surface is published (stage: all commands). The engine owns
+// the timestamp query pool and resets those three queries before the record.
+struct WaveTimestamps {
+  VkQueryPool pool = VK_NULL_HANDLE;
+  uint32_t firstQuery = 0;
+};
+
 class WaveSim {
  public:
   // Validates the whole description (errors name the field and value; k over the bound states the
@@ -166,10 +175,10 @@ class WaveSim {
   // most maxStepsPerFrame (see the header comment for everything it records). A negative or
   // non-finite frameSeconds counts as 0. Returns the number of steps recorded (possibly 0: the
   // disturbances and the publish still happen).
-  uint32_t record(VkCommandBuffer cmd, double frameSeconds);
+  uint32_t record(VkCommandBuffer cmd, double frameSeconds, const WaveTimestamps* timestamps = nullptr);
   // One frame of exactly `steps` steps, for tools and tests: no accumulator, no cap (a long run is
   // best split over several command buffers). Same per-frame slot rule as record().
-  void recordSteps(VkCommandBuffer cmd, uint32_t steps);
+  void recordSteps(VkCommandBuffer cmd, uint32_t steps, const WaveTimestamps* timestamps = nullptr);
 
   // A drop, landing at the next record(). Errors: a non-finite field, radius <= 0, a centre outside the
   // grid ([0, width] x [0, height]), or more than maxDropsPerFrame drops queued.

@@ -4,7 +4,7 @@
 # usage: viewer_test.sh GLINT_WATER_VIEWER WATER_CHECK OUTPUT_DIR
 set -euo pipefail
 viewer=$1 check=$2 out=$3
-width=480 height=270
+width=640 height=360
 rm -rf "$out" && mkdir -p "$out"
 
 # -displayfd: Xvfb picks a free display and writes its number to the given descriptor.

@@ -8,7 +8,7 @@
 
 layout(set = 0, binding = 0, std140) uniform Uniforms { PondUniforms u; };
 layout(set = 0, binding = 1) uniform sampler2D surfaceTexture;  // WaveSim's published surface
-layout(set = 0, binding = 2) uniform sampler2D terrainTexture;  // terrain height, R16F
+layout(set = 0, binding = 2) uniform sampler2D terrainTexture;  // terrain: r = height, g = rock
 layout(set = 0, binding = 3) uniform sampler2D causticsTexture; // light on the floor relative to flat water
 
 const float kAirToWater = 1.0 / 1.333;
@@ -64,7 +64,9 @@ float valueNoise(vec2 p) {
   return mix(mix(hash12(i), hash12(i + vec2(1, 0)), w.x), mix(hash12(i + vec2(0, 1)), hash12(i + vec2(1, 1)), w.x), w.y);
 }
 
-// Sand with pebbles under water and on the beach, grass on the banks, rock where it is steep.
+float rockAt(vec2 xz) { return textureLod(terrainTexture, terrainUvFromWorld(xz), 0.0).g; }
+
+// Sand with pebbles under water and on the beach, grass on the banks, rock on the boulders.
 vec3 terrainAlbedo(vec3 p, vec3 n) {
   float grain = 0.75 + 0.25 * valueNoise(p.xz * 90.0);
   float pebbles = smoothstep(0.62, 0.78, valueNoise(p.xz * 28.0 + 7.0));
@@ -73,7 +75,8 @@ vec3 terrainAlbedo(vec3 p, vec3 n) {
   vec3 grass = vec3(0.22, 0.42, 0.14) * (0.7 + 0.5 * valueNoise(p.xz * 60.0));
   vec3 rock = vec3(0.42, 0.40, 0.38) * (0.7 + 0.4 * valueNoise(p.xz * 45.0 + 3.0));
   vec3 color = mix(sand, grass, smoothstep(0.07, 0.09, p.y));
-  return mix(color, rock, 1.0 - smoothstep(0.55, 0.8, n.y));
+  float rocky = max(rockAt(p.xz), 1.0 - smoothstep(0.45, 0.7, n.y));
+  return mix(color, rock, rocky);
 }
 
 // Light on a terrain point: direct sun above the water; below it the sun refracted through the
@@ -91,17 +94,17 @@ vec3 shadeTerrain(vec3 p, vec3 n) {
   return albedo * (ambient * transmittance + sun * transmittance * caustic * max(dot(n, refracted), 0.0));
 }
 
-// Where a ray from `origin` along `direction` (pointing down) meets the terrain, or the end of the
-// search when it leaves the square first.
+// Where a ray from `origin` along `direction` (pointing down) meets the terrain: a march down to the
+// deepest floor, then a bisection. The pond is at most 0.45 deep, so the march is short.
 vec3 traceTerrain(vec3 origin, vec3 direction) {
-  float far = 3.0;
-  float t = 0.0, step = far / 48.0;
+  float far = (origin.y + 0.45) / max(-direction.y, 0.05);
+  float t = 0.0, step = far / 20.0;
   float previous = 0.0;
-  for (int i = 0; i < 48; ++i) {
+  for (int i = 0; i < 21; ++i) {
     vec3 p = origin + direction * t;
     if (p.y <= terrainHeightAt(p.xz)) {
       float lo = previous, hi = t;
-      for (int j = 0; j < 6; ++j) {
+      for (int j = 0; j < 5; ++j) {
         float mid = 0.5 * (lo + hi);
         vec3 q = origin + direction * mid;
         if (q.y <= terrainHeightAt(q.xz)) hi = mid; else lo = mid;
@@ -114,9 +117,11 @@ vec3 traceTerrain(vec3 origin, vec3 direction) {
   return origin + direction * far;
 }
 
+// A filmic curve (Narkowicz's fit of ACES): keeps colours saturated and rolls the sun's glint off
+// smoothly instead of clipping it.
 vec3 toneMap(vec3 color) {
   color *= u.water.w;
-  return color / (1.0 + color * 0.6);  // keeps the sun's glint bright without clipping everything
+  return clamp(color * (2.51 * color + 0.03) / (color * (2.43 * color + 0.59) + 0.14), 0.0, 1.0);
 }
 
 #endif

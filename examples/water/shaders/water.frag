@@ -22,8 +22,8 @@ void main() {
   vec3 floorPoint = traceTerrain(worldPosition, refracted);
   float travelled = length(floorPoint - worldPosition);
   vec3 floorColor = shadeTerrain(floorPoint, terrainNormalAt(floorPoint.xz));
-  vec3 absorbed = exp(-vec3(1.6, 0.55, 0.40) * travelled);
-  vec3 deepWater = vec3(0.03, 0.13, 0.16);
+  vec3 absorbed = exp(-vec3(3.2, 1.2, 0.9) * travelled);
+  vec3 deepWater = vec3(0.02, 0.10, 0.13);
   vec3 refraction = floorColor * absorbed + deepWater * (1.0 - absorbed);
 
   vec3 h = normalize(toEye + sunDirection());
