@@ -3,6 +3,7 @@ add_library(glint STATIC
   context.cpp
   headless.cpp
   pipelines.cpp
+  reference_specular_lut.cpp
   resources.cpp
   vulkan_functions.cpp
 )

@@ -37,13 +37,20 @@ inline float factor(float r, float s) {
   return r / (r + s * (1.0f - r));
 }
 
+// The same highlight from the cosine t = Na.H / r, already divided (clamped to [0, 1]): what a table
+// indexed by the cosine bakes, without forming Na.H = t r, which underflows for tiny t and r.
+inline float specularFromCosine(float cosine, float r, float s) {
+  r = clampLength(r);
+  if (r <= 0.0f) return 0.0f;
+  const float ft = factor(r, s);
+  return ft * std::pow(std::clamp(cosine, 0.0f, 1.0f), ft * s);
+}
+
 // ft * (max(Na.H, 0) / r)^(ft s): the Toksvig-filtered Blinn-Phong highlight.
 inline float specular(float nDotH, float r, float s) {
   r = clampLength(r);
   if (r <= 0.0f) return 0.0f;
-  const float ft = factor(r, s);
-  const float cosine = std::min(std::max(nDotH, 0.0f) / r, 1.0f);
-  return ft * std::pow(cosine, ft * s);
+  return specularFromCosine(std::max(nDotH, 0.0f) / r, r, s);
 }
 
 // The same highlight from the LUT's coordinates: x = Na.H, y = Na.Na (= r^2).

@@ -15,13 +15,19 @@ float toksvigFactor(float r, float s) {
   return r / (r + s * (1.0 - r));
 }
 
+// The same highlight from the cosine t = Na.H / r, already divided (clamped to [0, 1]).
+float toksvigSpecularFromCosine(float cosine, float r, float s) {
+  r = clamp(r, 0.0, 1.0);
+  if (r <= 0.0) return 0.0;
+  float ft = toksvigFactor(r, s);
+  return ft * pow(clamp(cosine, 0.0, 1.0), ft * s);
+}
+
 // The analytic path: one pow, one division. na is the filtered (unnormalized) normal, h the half vector.
 float toksvigSpecular(float nDotH, float r, float s) {
   r = clamp(r, 0.0, 1.0);
   if (r <= 0.0) return 0.0;
-  float ft = toksvigFactor(r, s);
-  float cosine = min(max(nDotH, 0.0) / r, 1.0);
-  return ft * pow(cosine, ft * s);
+  return toksvigSpecularFromCosine(max(nDotH, 0.0) / r, r, s);
 }
 
 float toksvigSpecular(vec3 na, vec3 h, float s) { return toksvigSpecular(dot(na, h), length(na), s); }
