@@ -5,6 +5,7 @@ add_library(glint STATIC
   pipelines.cpp
   reference_specular_lut.cpp
   resources.cpp
+  specular_lut.cpp
   vulkan_functions.cpp
 )
 add_library(glint::glint ALIAS glint)

@@ -47,33 +47,28 @@ LutCoordinates warpedCoordinates(float nDotH, float nDotN, float s) {
 
 LutPoint seedPoint(float a, float b) { return {a, b}; }
 
-namespace {
-
-// The warped axes' inverse: the cosine t and length r that table coordinates (a, b) stand for.
-void warpedCosineAndLength(float a, float b, float s, float& cosine, float& r) {
+LutCosineAndLength warpedCosineAndLength(float a, float b, float s) {
   const float remaining = 1.0f - a * cosineRange(s);  // 1/sqrt(1 + s z)
   const float octaves = (1.0f / (remaining * remaining) - 1.0f) / s;
-  cosine = std::exp2(-std::min(octaves, kWarpMaxOctaves));
+  LutCosineAndLength out;
+  out.cosine = std::exp2(-std::min(octaves, kWarpMaxOctaves));
   // The inverse of ft = r / (r + s (1 - r)).
   const float factor = b * b;
-  r = s * factor / (1.0f - factor + s * factor);
+  out.length = s * factor / (1.0f - factor + s * factor);
+  return out;
 }
 
-}  // namespace
-
 LutPoint warpedPoint(float a, float b, float s) {
-  float cosine = 0, r = 0;
-  warpedCosineAndLength(a, b, s, cosine, r);
-  return {cosine * r, r * r};
+  const LutCosineAndLength p = warpedCosineAndLength(a, b, s);
+  return {p.cosine * p.length, p.length * p.length};
 }
 
 float texelValue(SpecularLutLayout layout, uint32_t width, uint32_t height, float s, uint32_t i, uint32_t j) {
   const float a = axisCoordinate(i, width);
   const float b = axisCoordinate(j, height);
   if (layout == SpecularLutLayout::seed) return toksvig::specularFromDots(a, b, s);
-  float cosine = 0, r = 0;
-  warpedCosineAndLength(a, b, s, cosine, r);
-  return toksvig::specularFromCosine(cosine, r, s);
+  const LutCosineAndLength p = warpedCosineAndLength(a, b, s);
+  return toksvig::specularFromCosine(p.cosine, p.length, s);
 }
 
 std::vector<float> bakeTable(SpecularLutLayout layout, uint32_t width, uint32_t height, float s) {
@@ -83,7 +78,7 @@ std::vector<float> bakeTable(SpecularLutLayout layout, uint32_t width, uint32_t 
   return texels;
 }
 
-float roundToHalf(float v) {
+float roundToHalf(float v, HalfRounding rounding) {
   // Through the bits, so the result does not depend on the compiler's _Float16 support.
   uint32_t bits = 0;
   std::memcpy(&bits, &v, sizeof bits);
@@ -92,11 +87,12 @@ float roundToHalf(float v) {
   float out = 0;
   if (magnitude >= 0x7f800000u) return v;  // inf, nan
   const float a = std::fabs(v);
-  if (a >= 65520.0f) {
-    out = INFINITY;
+  if (a >= (rounding == HalfRounding::towardZero ? 65536.0f : 65520.0f)) {
+    out = rounding == HalfRounding::towardZero ? 65504.0f : INFINITY;
   } else if (a < std::ldexp(1.0f, -14)) {
     // Subnormal half: a multiple of 2^-24, rounded to nearest even by the FPU's own rounding.
-    out = std::nearbyint(a * std::ldexp(1.0f, 24)) * std::ldexp(1.0f, -24);
+    const float scaled = a * std::ldexp(1.0f, 24);
+    out = (rounding == HalfRounding::towardZero ? std::trunc(scaled) : std::nearbyint(scaled)) * std::ldexp(1.0f, -24);
   } else {
     // Keep 10 of float's 23 mantissa bits, rounding to nearest even.
     const uint32_t dropped = 13;
@@ -104,7 +100,8 @@ float roundToHalf(float v) {
     uint32_t m = magnitude;
     const uint32_t rest = m & ((1u << dropped) - 1);
     m &= ~((1u << dropped) - 1);
-    if (rest > half || (rest == half && (m & (1u << dropped)))) m += 1u << dropped;
+    if (rounding == HalfRounding::nearestEven && (rest > half || (rest == half && (m & (1u << dropped)))))
+      m += 1u << dropped;
     std::memcpy(&out, &m, sizeof out);
   }
   uint32_t outBits = 0;

@@ -5,4 +5,7 @@ glint_embed_shaders(
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES
     self_test.comp
+    specular_lut_bake_r16f.comp
+    specular_lut_bake_r32f.comp
+    toksvig_functions_test.comp
 )

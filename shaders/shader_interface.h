@@ -22,6 +22,24 @@ struct SelfTestConstants {
   float offset;
 };
 
+// ---- specular LUT bake (SpecularLutBaker; one dispatch per layer) ----
+GLINT_CONST uint kSpecularLutGroupSize = 8;
+GLINT_CONST uint kSpecularLutLayoutSeed = 0;    // the specialization constant's values
+GLINT_CONST uint kSpecularLutLayoutWarped = 1;
+struct SpecularLutBakeConstants {
+  uint width;
+  uint height;
+  uint layer;
+  float exponent;
+};
+
+// ---- the GLSL Toksvig and LUT functions under test (tests/test_specular_lut.cpp) ----
+GLINT_CONST uint kToksvigFunctionsGroupSize = 64;
+GLINT_CONST uint kToksvigFunctionsOutputs = 15;  // floats per case
+struct ToksvigFunctionsConstants {
+  uint count;
+};
+
 #ifdef __cplusplus
 }  // namespace glint::gpu
 #endif

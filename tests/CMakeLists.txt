@@ -12,6 +12,7 @@ add_executable(glint-tests
   gpu.cpp
   self_test_kernel.cpp
   test_context.cpp
+  test_specular_lut.cpp
   test_volk_host.cpp
   ${GLINT_VOLK_SOURCE_DIR}/volk.c
 )

@@ -70,6 +70,13 @@ LutCoordinates seedCoordinates(float nDotH, float nDotN);
 LutCoordinates warpedCoordinates(float nDotH, float nDotN, float s);
 LutPoint seedPoint(float a, float b);
 LutPoint warpedPoint(float a, float b, float s);
+// The warped inverse before forming (x, y): the cosine t and |Na| that (a, b) stand for. This is what the
+// warped texels are baked from (x = t |Na| underflows for tiny t and |Na|).
+struct LutCosineAndLength {
+  float cosine = 0;
+  float length = 0;
+};
+LutCosineAndLength warpedCosineAndLength(float a, float b, float s);
 
 // The value texel (i, j) of a width x height table holds.
 float texelValue(SpecularLutLayout layout, uint32_t width, uint32_t height, float s, uint32_t i, uint32_t j);
@@ -77,9 +84,10 @@ float texelValue(SpecularLutLayout layout, uint32_t width, uint32_t height, floa
 // One layer: width * height texels, row j (b = j / (height-1)) after row j-1.
 std::vector<float> bakeTable(SpecularLutLayout layout, uint32_t width, uint32_t height, float s);
 
-// The value an R16F texel stores for v (round to nearest even, as a GPU's float-to-half conversion of
-// a shader's imageStore does for values in the table's range).
-float roundToHalf(float v);
+// The value an R16F texel stores for v. Vulkan lets a shader's imageStore convert float to half either
+// to nearest even or toward zero (lavapipe: toward zero), so the error figures for R16F use the worse.
+enum class HalfRounding { nearestEven, towardZero };
+float roundToHalf(float v, HalfRounding rounding = HalfRounding::nearestEven);
 
 // Vulkan's bilinear sampling with clamp to edge and no mips, at normalized texture coordinates (u, v):
 // texel centres at (i + 0.5) / width, exact weights (a GPU quantizes them to its subTexelPrecisionBits).

@@ -1,0 +1,5 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+// SpecularLutBaker's bake into an R16F table (the body: specular_lut_bake.glsl).
+#define GLINT_LUT_FORMAT r16f
+#include "specular_lut_bake.glsl"
