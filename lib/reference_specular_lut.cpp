@@ -111,6 +111,15 @@ float roundToHalf(float v, HalfRounding rounding) {
   return out;
 }
 
+float halfBitsToFloat(uint16_t bits) {
+  const uint32_t exponent = (bits >> 10) & 0x1fu, mantissa = bits & 0x3ffu;
+  float magnitude = 0;
+  if (exponent == 0) magnitude = std::ldexp(float(mantissa), -24);
+  else if (exponent == 31) magnitude = mantissa == 0 ? INFINITY : NAN;
+  else magnitude = std::ldexp(float(mantissa | 0x400u), int(exponent) - 25);
+  return (bits & 0x8000u) ? -magnitude : magnitude;
+}
+
 float sampleBilinear(std::span<const float> texels, uint32_t width, uint32_t height, float u, float v) {
   const double px = double(u) * width - 0.5;
   const double py = double(v) * height - 0.5;

@@ -32,15 +32,6 @@ bool closeFloat(double gpu, double cpu, double s) {
   return std::fabs(gpu - cpu) <= relativeTolerance(s) * std::fabs(cpu) + kAbsoluteTolerance;
 }
 
-float halfToFloat(uint16_t h) {
-  const uint32_t sign = (h >> 15) & 1u, exponent = (h >> 10) & 0x1fu, mantissa = h & 0x3ffu;
-  float magnitude = 0;
-  if (exponent == 0) magnitude = std::ldexp(float(mantissa), -24);
-  else if (exponent == 31) magnitude = mantissa == 0 ? INFINITY : NAN;
-  else magnitude = std::ldexp(float(mantissa | 0x400u), int(exponent) - 25);
-  return sign ? -magnitude : magnitude;
-}
-
 // The spacing of fp16 values at v (0 <= v <= 1): an R16F store may move a value by up to this much, since
 // Vulkan allows it to round toward zero (lavapipe does) as well as to nearest.
 double halfStep(double v) {
@@ -71,7 +62,7 @@ std::vector<float> readLayer(const SpecularLutBaker& baker, uint32_t layer) {
     for (size_t i = 0; i < texels.size(); ++i) {
       uint16_t h = 0;
       std::memcpy(&h, bytes->data() + 2 * i, 2);
-      texels[i] = halfToFloat(h);
+      texels[i] = reference::halfBitsToFloat(h);
     }
   }
   return texels;
@@ -141,7 +132,7 @@ TEST_CASE("roundToHalf rounds to nearest even like a GPU's float-to-half store",
   // A tie between 1 - 2^-11 (odd mantissa) and 1 (even) goes to 1.
   CHECK(reference::roundToHalf(1.0f - ulpBelowOne * 0.5f) == 1.0f);
   CHECK(reference::roundToHalf(std::ldexp(3.0f, -26)) == std::ldexp(1.0f, -24));  // subnormal half
-  CHECK(reference::roundToHalf(0.1f) == halfToFloat(0x2e66));
+  CHECK(reference::roundToHalf(0.1f) == reference::halfBitsToFloat(0x2e66));
 }
 
 TEST_CASE("the warped layout at 128 x 128 stays under 1e-3 for every exponent from 1 to 512", "[specular_lut]") {

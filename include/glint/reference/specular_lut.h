@@ -88,6 +88,8 @@ std::vector<float> bakeTable(SpecularLutLayout layout, uint32_t width, uint32_t 
 // to nearest even or toward zero (lavapipe: toward zero), so the error figures for R16F use the worse.
 enum class HalfRounding { nearestEven, towardZero };
 float roundToHalf(float v, HalfRounding rounding = HalfRounding::nearestEven);
+// The float an fp16 bit pattern stands for (what an R16F texel read back from the GPU holds).
+float halfBitsToFloat(uint16_t bits);
 
 // Vulkan's bilinear sampling with clamp to edge and no mips, at normalized texture coordinates (u, v):
 // texel centres at (i + 0.5) / width, exact weights (a GPU quantizes them to its subTexelPrecisionBits).

@@ -1,0 +1,206 @@
+// glint-bake lut: bakes the Toksvig specular lookup table on the GPU (SpecularLutBaker), writes it as one
+// subimage per exponent (one channel, 32-bit float, whatever the GPU format) and prints the error of its
+// bilinear lookup against the analytic function, measured on the texels the GPU stored.
+#include <glint/headless.h>
+#include <glint/io.h>
+#include <glint/reference.h>
+#include <glint/specular_lut.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bake_commands.h"
+
+namespace {
+
+struct LutOptions {
+  std::vector<std::string> exponents;
+  uint32_t size = 128;
+  std::string format = "r16f";
+  std::string layout = "warped";
+  std::string out;
+  std::string device;
+  bool validation = false;
+};
+
+[[noreturn]] void fail(const std::string& message, int code = 1) {
+  std::fprintf(stderr, "glint-bake lut: %s\n", message.c_str());
+  throw CLI::RuntimeError(code);
+}
+
+std::vector<float> parseExponents(const std::vector<std::string>& texts) {
+  std::vector<float> exponents;
+  for (const std::string& text : texts) {
+    char* end = nullptr;
+    const float s = std::strtof(text.c_str(), &end);
+    if (text.empty() || end == nullptr || *end != '\0') fail("--exponent '" + text + "': not a number", 2);
+    if (!std::isfinite(s) || !(s > 0.0f)) fail("--exponent " + text + ": must be finite and > 0", 2);
+    exponents.push_back(s);
+  }
+  return exponents;
+}
+
+// Timestamps around the bake, through the device's own functions (tools never link the loader).
+struct Timestamps {
+  PFN_vkCreateQueryPool create = nullptr;
+  PFN_vkDestroyQueryPool destroy = nullptr;
+  PFN_vkCmdResetQueryPool reset = nullptr;
+  PFN_vkCmdWriteTimestamp2 write = nullptr;
+  PFN_vkGetQueryPoolResults results = nullptr;
+  VkQueryPool pool = VK_NULL_HANDLE;
+  VkDevice device = VK_NULL_HANDLE;
+
+  explicit Timestamps(glint::HeadlessDevice& headless) : device(headless.device()) {
+    if (headless.timestampPeriodNs() <= 0) return;
+    const PFN_vkGetDeviceProcAddr get = headless.getDeviceProcAddr();
+    create = reinterpret_cast<PFN_vkCreateQueryPool>(get(device, "vkCreateQueryPool"));
+    destroy = reinterpret_cast<PFN_vkDestroyQueryPool>(get(device, "vkDestroyQueryPool"));
+    reset = reinterpret_cast<PFN_vkCmdResetQueryPool>(get(device, "vkCmdResetQueryPool"));
+    write = reinterpret_cast<PFN_vkCmdWriteTimestamp2>(get(device, "vkCmdWriteTimestamp2"));
+    results = reinterpret_cast<PFN_vkGetQueryPoolResults>(get(device, "vkGetQueryPoolResults"));
+    if (!create || !destroy || !reset || !write || !results) return;
+    VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    info.queryCount = 3;
+    if (create(device, &info, nullptr, &pool) != VK_SUCCESS) pool = VK_NULL_HANDLE;
+  }
+  ~Timestamps() {
+    if (pool != VK_NULL_HANDLE) destroy(device, pool, nullptr);
+  }
+  void reset3(VkCommandBuffer cmd) const {
+    if (pool != VK_NULL_HANDLE) reset(cmd, pool, 0, 3);
+  }
+  void mark(VkCommandBuffer cmd, uint32_t index) const {
+    if (pool != VK_NULL_HANDLE) write(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool, index);
+  }
+  // Milliseconds between marks `from` and `from + 1`, or a negative number without timestamps.
+  double milliseconds(uint32_t from, double periodNs) const {
+    uint64_t ticks[3] = {};
+    if (pool == VK_NULL_HANDLE ||
+        results(device, pool, 0, 3, sizeof ticks, ticks, sizeof(uint64_t), VK_QUERY_RESULT_64_BIT) != VK_SUCCESS)
+      return -1;
+    return double(ticks[from + 1] - ticks[from]) * periodNs * 1e-6;
+  }
+};
+
+void runLut(const LutOptions& options) {
+  const std::vector<float> exponents = parseExponents(options.exponents);
+  glint::SpecularLutDesc desc;
+  desc.exponents = exponents;
+  if (options.format == "r16f") desc.format = VK_FORMAT_R16_SFLOAT;
+  else if (options.format == "r32f") desc.format = VK_FORMAT_R32_SFLOAT;
+  else fail("--format " + options.format + ": must be r16f or r32f", 2);
+  if (options.layout == "seed") desc.layout = glint::SpecularLutLayout::seed;
+  else if (options.layout == "warped") desc.layout = glint::SpecularLutLayout::warped;
+  else fail("--layout " + options.layout + ": must be seed or warped", 2);
+  if (options.size < 2) fail("--size " + std::to_string(options.size) + ": must be at least 2", 2);
+  desc.width = desc.height = options.size;
+  desc.finalState = glint::kTransferSource;
+
+  glint::HeadlessDesc headlessDesc;
+  headlessDesc.device = options.device;
+  headlessDesc.validation = options.validation;
+  headlessDesc.graphics = false;
+  glint::Result<glint::HeadlessDevice> device = glint::HeadlessDevice::create(headlessDesc);
+  if (!device) fail(device.message());
+  const uint32_t maxSize = device->context().limits().maxImageDimension2D;
+  if (options.size > maxSize)
+    fail("--size " + std::to_string(options.size) + ": must be 2.." + std::to_string(maxSize) +
+             " (this device's maxImageDimension2D)",
+         2);
+
+  glint::Result<glint::SpecularLutBaker> baker = glint::SpecularLutBaker::create(device->context(), desc);
+  if (!baker) fail(baker.message());
+  std::printf("baking %zu layer(s) of %u x %u, %s layout, %s, on %s\n", exponents.size(), desc.width, desc.height,
+              glint::toString(desc.layout), options.format.c_str(), device->deviceName().c_str());
+  std::fflush(stdout);
+  std::unique_ptr<Timestamps> timestamps = std::make_unique<Timestamps>(device.value());
+  const auto start = std::chrono::steady_clock::now();
+  // Baked twice: the first bake also pays for the driver's shader compilation at first dispatch (lavapipe),
+  // the second is the bake alone. Both write the same table.
+  glint::Status submitted = device->submit([&](VkCommandBuffer cmd) {
+    timestamps->reset3(cmd);
+    timestamps->mark(cmd, 0);
+    baker->record(cmd);
+    timestamps->mark(cmd, 1);
+    baker->record(cmd);
+    timestamps->mark(cmd, 2);
+  });
+  if (!submitted) fail(submitted.message());
+  const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  const double firstMs = timestamps->milliseconds(0, device->timestampPeriodNs());
+  const double againMs = timestamps->milliseconds(1, device->timestampPeriodNs());
+  timestamps.reset();
+  if (firstMs >= 0)
+    std::printf("GPU bake: %.3f ms (timestamps; the first bake, with shader compilation: %.3f ms)\n", againMs, firstMs);
+  else
+    std::printf("GPU bake: two bakes in %.1f ms submit to finish (no timestamps on this queue)\n", wallMs);
+
+  // Fewer error samples per texel interval on big tables, so the measurement stays within seconds.
+  const uint32_t subdivisions = std::max(1u, std::min(8u, 1016u / (options.size - 1)));
+  std::vector<glint::io::FloatImage> images;
+  for (uint32_t layer = 0; layer < exponents.size(); ++layer) {
+    glint::ImageRegion region;
+    region.image = baker->image();
+    region.format = desc.format;
+    region.width = desc.width;
+    region.height = desc.height;
+    region.arrayLayer = layer;
+    region.state = desc.finalState;
+    glint::Result<std::vector<std::byte>> bytes = device->readImage(region);
+    if (!bytes) fail(bytes.message());
+    glint::io::FloatImage image;
+    image.width = desc.width;
+    image.height = desc.height;
+    image.channels = 1;
+    image.pixels.resize(size_t(desc.width) * desc.height);
+    for (size_t i = 0; i < image.pixels.size(); ++i) {
+      if (desc.format == VK_FORMAT_R32_SFLOAT) {
+        std::memcpy(&image.pixels[i], bytes->data() + 4 * i, 4);
+      } else {
+        uint16_t half = 0;
+        std::memcpy(&half, bytes->data() + 2 * i, 2);
+        image.pixels[i] = glint::reference::halfBitsToFloat(half);
+      }
+    }
+    const glint::reference::LookupError error = glint::reference::measureLookupError(
+        desc.layout, image.pixels, desc.width, desc.height, exponents[layer], subdivisions);
+    std::printf("s = %g: lookup error max %.3e (at Na.H = %.6g, Na.Na = %.6g), RMS %.3e, over %llu samples\n",
+                exponents[layer], error.maxError, error.maxAtNDotH, error.maxAtNDotN, error.rmsError,
+                static_cast<unsigned long long>(error.samples));
+    std::fflush(stdout);
+    images.push_back(std::move(image));
+  }
+  // Rows top to bottom in the file are the table's rows j = 0.. (b = 0 first), as the GPU stores them.
+  const std::string channel = "Y";
+  glint::Status written = glint::io::writeSubimages(options.out, images, std::span(&channel, 1));
+  if (!written) fail(written.message());
+  std::printf("wrote %s (%zu subimage(s))\n", options.out.c_str(), images.size());
+}
+
+}  // namespace
+
+void addLutCommand(CLI::App& app) {
+  auto options = std::make_shared<LutOptions>();
+  CLI::App* lut = app.add_subcommand(
+      "lut", "Bake the Toksvig specular lookup table (one subimage per exponent) and print its lookup error.");
+  lut->add_option("--exponent", options->exponents, "Blinn-Phong exponent(s) s > 0, comma-separated")
+      ->required()
+      ->delimiter(',');
+  lut->add_option("--size", options->size, "texels per side, 2 .. the device's maxImageDimension2D")
+      ->capture_default_str();
+  lut->add_option("--format", options->format, "GPU storage: r16f or r32f (the file is always 32-bit float)")
+      ->capture_default_str();
+  lut->add_option("--layout", options->layout, "seed (the slide's x, y axes) or warped (glint's)")
+      ->capture_default_str();
+  lut->add_option("--out", options->out, "output file with one subimage per exponent (.exr or .tif)")->required();
+  lut->add_option("--device", options->device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  lut->add_flag("--validate", options->validation, "enable the Khronos validation layer");
+  lut->callback([options] { runLut(*options); });
+}
