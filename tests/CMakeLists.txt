@@ -56,3 +56,41 @@ add_test(NAME consumer.add_subdirectory
     -DGLINT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DMODE=add_subdirectory -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+
+# glint-bake lut: writes a table, which a checker holds to the CPU reference; bad input is refused.
+if(TARGET glint-bake)
+  add_executable(check_lut_file check_lut_file.cpp)
+  target_link_libraries(check_lut_file PRIVATE glint::glint glint::io)
+  set(GLINT_LUT_OUT ${CMAKE_CURRENT_BINARY_DIR}/output/tools)
+  file(MAKE_DIRECTORY ${GLINT_LUT_OUT})
+  function(glint_lut_bakes layout format exponents)
+    set(name tools.bake_lut.${layout}_${format})
+    set(file ${GLINT_LUT_OUT}/lut_${layout}_${format}.exr)
+    add_test(NAME ${name}
+      COMMAND glint-bake lut --exponent ${exponents} --size 48 --format ${format} --layout ${layout} --validate
+              --out ${file})
+    set_tests_properties(${name} PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
+                         FIXTURES_SETUP ${name} FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+    add_test(NAME ${name}.check COMMAND check_lut_file ${file} ${layout} ${format} 48 ${exponents})
+    set_tests_properties(${name}.check PROPERTIES LABELS tools FIXTURES_REQUIRED ${name})
+  endfunction()
+  glint_lut_bakes(warped r16f 1,40,512)
+  glint_lut_bakes(seed r32f 8,64)
+  # glint_lut_refuses(<name> <stderr regex> <arguments after "glint-bake lut">...)
+  function(glint_lut_refuses name expect)
+    add_test(NAME tools.bake_lut.refuses_${name}
+      COMMAND ${CMAKE_COMMAND} -DEXPECT=${expect} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake
+              -- $<TARGET_FILE:glint-bake> lut ${ARGN})
+    set_tests_properties(tools.bake_lut.refuses_${name} PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+  endfunction()
+  set(never ${GLINT_LUT_OUT}/never.exr)
+  glint_lut_refuses(zero_exponent "--exponent 0: must be finite and > 0" --exponent 8,0 --out ${never})
+  glint_lut_refuses(negative_exponent "--exponent -2: must be finite and > 0" --exponent -2 --out ${never})
+  glint_lut_refuses(nan_exponent "--exponent nan: must be finite and > 0" --exponent nan --out ${never})
+  glint_lut_refuses(text_exponent "--exponent 'abc': not a number" --exponent abc --out ${never})
+  glint_lut_refuses(size_1 "--size 1: must be at least 2" --exponent 8 --size 1 --out ${never})
+  glint_lut_refuses(size_over_limit "--size 1000000: must be 2[.][.][0-9]+" --exponent 8 --size 1000000 --out ${never})
+  glint_lut_refuses(format "--format rgba8: must be r16f or r32f" --exponent 8 --format rgba8 --out ${never})
+  glint_lut_refuses(layout "--layout spiral: must be seed or warped" --exponent 8 --layout spiral --out ${never})
+  glint_lut_refuses(no_out "--out is required" --exponent 8)
+endif()
