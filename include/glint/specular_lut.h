@@ -14,14 +14,15 @@
 // Bilinear lookup error against the analytic function over the reachable domain (0 <= x <= sqrt(y),
 // 0 < y <= 1), 128 x 128, measured by reference::measureLookupError (max / RMS):
 //
-//   s     seed R32F            warped R32F          warped R16F (max)
-//   1     5.9e-2 / 1.5e-3      5.8e-5 / 1.4e-5      2.5e-4
-//   8     1.5e-2 / 2.1e-4      6.5e-5 / 1.7e-5      2.5e-4
-//   64    7.3e-2 / 3.4e-4      6.8e-5 / 1.3e-5      2.4e-4
-//   512   4.1e-1 / 1.4e-3      6.9e-5 / 1.2e-5      2.6e-4
+//   s     seed R32F            warped R32F          warped R16F max (store rounds to nearest / toward zero)
+//   1     5.9e-2 / 1.5e-3      5.8e-5 / 1.4e-5      2.5e-4 / 5.0e-4
+//   8     1.5e-2 / 2.1e-4      6.5e-5 / 1.7e-5      2.5e-4 / 4.9e-4
+//   64    7.3e-2 / 3.4e-4      6.8e-5 / 1.3e-5      2.4e-4 / 5.0e-4
+//   512   4.1e-1 / 1.4e-3      6.9e-5 / 1.2e-5      2.6e-4 / 5.0e-4
 //
-// (README.md, "Specular LUT", has the full table.) The seed layout's R16F figures equal its R32F ones to
-// two digits: its error is the layout's, not the storage's.
+// README.md ("Specular LUT") has the full table; tests assert these figures. The seed layout's R16F figures
+// equal its R32F ones to two digits: its error is the layout's, not the storage's. Vulkan lets an R16F store
+// round either way; lavapipe rounds toward zero.
 //
 // Needs: shaderStorageImageExtendedFormats (R16F storage; glint's deviceRequirements() asks for it); for
 // R32F, linear filtering of VK_FORMAT_R32_SFLOAT, which Vulkan does not guarantee (create fails with

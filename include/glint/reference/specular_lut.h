@@ -30,9 +30,14 @@
 //   Its lookup costs rsqrt, log2, rsqrt, rcp and sqrt: more ALU than the analytic path (rcp, log2, exp2), in
 //   exchange for the accuracy below; the seed layout costs nothing but the fetch.
 //
-// Measured error of the bilinear lookup against toksvig::specularFromDots at 128 x 128 (R32F texels; R16F
-// adds at most 2.4e-4, fp16's rounding below 1): see the README section "Specular LUT" and the tests, which
-// assert them: warped max < 1e-3 for every s in 1..512.
+// Measured error of the bilinear lookup against toksvig::specularFromDots at 128 x 128: warped max <= 6.9e-5
+// (R32F) and <= 5.1e-4 (R16F stored toward zero) for every s in 1..512; seed max 1.5e-2 (s = 8) to 0.41
+// (s = 512). glint/specular_lut.h and README.md ("Specular LUT") have the table; tests assert it.
+//
+// GPU precision note: near t = 1 the warped a = f(-log2 t) is sensitive to log2's absolute error, by about
+// s/2 per unit. On lavapipe a differs from this reference by at most 1.5e-5 at s = 512 (0.002 texel; 1.8e-6
+// at s = 40), measured over the GLSL test's cases. A GPU whose log2 only meets Vulkan's minimum precision
+// (2^-21 absolute near 1) may move a by up to ~1.2e-4 at s = 512 (0.016 texel).
 #pragma once
 
 #include <cstdint>
