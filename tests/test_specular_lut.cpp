@@ -123,7 +123,7 @@ TEST_CASE("the warped layout's axes invert and its corners are exact", "[specula
   }
 }
 
-TEST_CASE("roundToHalf rounds to nearest even like a GPU's float-to-half store", "[specular_lut]") {
+TEST_CASE("roundToHalf rounds to nearest even or toward zero, the two conversions Vulkan allows a store", "[specular_lut]") {
   CHECK(reference::roundToHalf(1.0f) == 1.0f);
   CHECK(reference::roundToHalf(0.0f) == 0.0f);
   const float ulpBelowOne = std::ldexp(1.0f, -11);
@@ -133,6 +133,11 @@ TEST_CASE("roundToHalf rounds to nearest even like a GPU's float-to-half store",
   CHECK(reference::roundToHalf(1.0f - ulpBelowOne * 0.5f) == 1.0f);
   CHECK(reference::roundToHalf(std::ldexp(3.0f, -26)) == std::ldexp(1.0f, -24));  // subnormal half
   CHECK(reference::roundToHalf(0.1f) == reference::halfBitsToFloat(0x2e66));
+  using reference::HalfRounding;
+  CHECK(reference::roundToHalf(1.0f - ulpBelowOne * 0.4f, HalfRounding::towardZero) == 1.0f - ulpBelowOne);
+  CHECK(reference::roundToHalf(1.0f, HalfRounding::towardZero) == 1.0f);
+  CHECK(reference::roundToHalf(std::ldexp(3.0f, -26), HalfRounding::towardZero) == 0.0f);
+  CHECK(reference::roundToHalf(-0.1f, HalfRounding::towardZero) == -reference::halfBitsToFloat(0x2e66));
 }
 
 TEST_CASE("the warped layout at 128 x 128 stays under 1e-3 for every exponent from 1 to 512", "[specular_lut]") {

@@ -62,7 +62,9 @@ struct SpecularLutDesc {
   // VK_FORMAT_R16_SFLOAT (half the memory; fp16 rounding adds at most 2.4e-4) or VK_FORMAT_R32_SFLOAT.
   VkFormat format = VK_FORMAT_R16_SFLOAT;
   SpecularLutLayout layout = SpecularLutLayout::warped;
-  // The state record() leaves the table in; its layout must not be UNDEFINED or PREINITIALIZED.
+  // The state record() leaves the table in; its layout must not be UNDEFINED or PREINITIALIZED, and its
+  // stages must be ones the recording queue supports (the default, the fragment stage, needs a graphics
+  // queue; on a compute-only queue hand it out as kSampledByCompute or kTransferSource).
   ImageState finalState = kSpecularLutSampledByFragment;
 };
 
