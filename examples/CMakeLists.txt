@@ -49,3 +49,7 @@ if(glfw3_FOUND AND ImGui_FOUND AND EXISTS ${GLINT_IMGUI_BACKENDS}/imgui_impl_vul
 else()
   message(STATUS "glint-water-viewer not built: needs GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)")
 endif()
+
+# glint-bake: offline baking, one subcommand per file.
+add_executable(glint-bake glint_bake.cpp bake_lut.cpp)
+target_link_libraries(glint-bake PRIVATE glint::glint glint::io CLI11::CLI11)

@@ -5,7 +5,9 @@ add_library(glint STATIC
   headless.cpp
   pipelines.cpp
   reference_wave.cpp
+  reference_specular_lut.cpp
   resources.cpp
+  specular_lut.cpp
   vulkan_functions.cpp
   wave_sim.cpp
 )

@@ -16,4 +16,7 @@ glint_embed_shaders(
     test_water_plane.frag
     test_blend_splat.vert
     test_blend_splat.frag
+    specular_lut_bake_r16f.comp
+    specular_lut_bake_r32f.comp
+    toksvig_functions_test.comp
 )

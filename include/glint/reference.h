@@ -1,4 +1,6 @@
-// glint/reference.h: every CPU reference glint holds its GPU algorithms to (plain C++, no Vulkan).
+// glint/reference.h: every CPU reference of glint's GPU algorithms (plain C++, no Vulkan), for tools that
+// bake without a GPU and for tests that hold the GPU to them.
 #pragma once
 
+#include <glint/reference/specular_lut.h>
 #include <glint/reference/wave.h>
