@@ -6,6 +6,7 @@ add_library(glint STATIC
   resources.cpp
   vulkan_functions.cpp
 )
+target_sources(glint PRIVATE normal_map.cpp reference/toksvig_mips.cpp toksvig_mip_generator.cpp)
 add_library(glint::glint ALIAS glint)
 set_target_properties(glint PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME glint)
 target_compile_features(glint PUBLIC cxx_std_20)

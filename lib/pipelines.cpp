@@ -104,8 +104,8 @@ Result<VkDescriptorSet> allocateDescriptorSet(const ContextState& context, VkDes
 }
 
 DescriptorWriter& DescriptorWriter::add(uint32_t binding, VkDescriptorType type, const VkDescriptorImageInfo* image,
-                                        const VkDescriptorBufferInfo* buffer) {
-  Pending pending{binding, type, -1, -1};
+                                        const VkDescriptorBufferInfo* buffer, uint32_t arrayElement) {
+  Pending pending{binding, type, -1, -1, arrayElement};
   if (image != nullptr) {
     pending.imageIndex = static_cast<int>(images_.size());
     images_.push_back(*image);
@@ -118,9 +118,9 @@ DescriptorWriter& DescriptorWriter::add(uint32_t binding, VkDescriptorType type,
   return *this;
 }
 
-DescriptorWriter& DescriptorWriter::storageImage(uint32_t binding, VkImageView view) {
+DescriptorWriter& DescriptorWriter::storageImage(uint32_t binding, VkImageView view, uint32_t arrayElement) {
   const VkDescriptorImageInfo info{VK_NULL_HANDLE, view, VK_IMAGE_LAYOUT_GENERAL};
-  return add(binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &info, nullptr);
+  return add(binding, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, &info, nullptr, arrayElement);
 }
 
 DescriptorWriter& DescriptorWriter::sampledImage(uint32_t binding, VkImageView view, VkSampler sampler,
@@ -146,6 +146,7 @@ void DescriptorWriter::update(const ContextState& context) {
     VkWriteDescriptorSet write{VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
     write.dstSet = set_;
     write.dstBinding = pending.binding;
+    write.dstArrayElement = pending.arrayElement;
     write.descriptorCount = 1;
     write.descriptorType = pending.type;
     write.pImageInfo = pending.imageIndex >= 0 ? &images_[pending.imageIndex] : nullptr;

@@ -48,7 +48,9 @@ Result<VkDescriptorSet> allocateDescriptorSet(const ContextState& context, VkDes
 class DescriptorWriter {
  public:
   explicit DescriptorWriter(VkDescriptorSet set) : set_(set) {}
-  DescriptorWriter& storageImage(uint32_t binding, VkImageView view);
+  // arrayElement: the element of an arrayed binding (every element must be written: glint does not ask
+  // for descriptorBindingPartiallyBound).
+  DescriptorWriter& storageImage(uint32_t binding, VkImageView view, uint32_t arrayElement = 0);
   DescriptorWriter& sampledImage(uint32_t binding, VkImageView view, VkSampler sampler,
                                  VkImageLayout layout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   DescriptorWriter& storageBuffer(uint32_t binding, VkBuffer buffer, VkDeviceSize size = VK_WHOLE_SIZE);
@@ -57,7 +59,7 @@ class DescriptorWriter {
 
  private:
   DescriptorWriter& add(uint32_t binding, VkDescriptorType type, const VkDescriptorImageInfo* image,
-                        const VkDescriptorBufferInfo* buffer);
+                        const VkDescriptorBufferInfo* buffer, uint32_t arrayElement = 0);
   VkDescriptorSet set_;
   // The infos the writes point at; pointers are taken only in update(), after the last add.
   std::vector<VkDescriptorImageInfo> images_;
@@ -68,6 +70,7 @@ class DescriptorWriter {
     VkDescriptorType type;
     int imageIndex;
     int bufferIndex;
+    uint32_t arrayElement;
   };
   std::vector<Pending> pending_;
 };

@@ -5,4 +5,6 @@ glint_embed_shaders(
   INCLUDE_DIRS ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES
     self_test.comp
+    toksvig_mips_per_level.comp
+    toksvig_mips_single_pass.comp
 )

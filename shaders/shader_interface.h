@@ -22,6 +22,32 @@ struct SelfTestConstants {
   float offset;
 };
 
+// ---- Toksvig mip generator (toksvig_mips_*.comp) ----
+GLINT_CONST uint kToksvigMipGroupSize = 16;  // workgroups are 16 x 16 invocations
+GLINT_CONST uint kToksvigMipMaxLevels = 16;  // a 32768 x 32768 chain; every per-level array has this many views
+// Single pass: a workgroup reduces a tile of 2^6 x 2^6 base texels (4 x 4 per invocation) down to level 6.
+GLINT_CONST uint kToksvigMipTileLevels = 6;
+GLINT_CONST uint kToksvigMipTileSize = 64;
+// How the shader decodes a texel (specialization constant 0).
+GLINT_CONST uint kToksvigDecodeUnormXyz = 0;  // x, y, z = 2t - 1 (t already c / (2^bits - 1) from the sampler)
+GLINT_CONST uint kToksvigDecodeUnormXy = 1;   // x, y = 2t - 1, z reconstructed
+GLINT_CONST uint kToksvigDecodeFloatXyz = 2;  // x, y, z as stored
+// Where the base GGX alpha comes from (specialization constant 3).
+GLINT_CONST uint kToksvigRoughnessNone = 0;
+GLINT_CONST uint kToksvigRoughnessConstant = 1;
+GLINT_CONST uint kToksvigRoughnessMap = 2;
+struct ToksvigMipConstants {
+  uint width;   // of the base level
+  uint height;
+  uint levelCount;
+  uint level;   // per-level path: the level this dispatch writes
+  uint tilesX;  // single pass: the workgroup grid
+  uint tilesY;
+  uint roughnessChannel;
+  float exponent;   // Blinn-Phong s of the factor chain
+  float baseAlpha;  // constant base GGX alpha
+};
+
 #ifdef __cplusplus
 }  // namespace glint::gpu
 #endif

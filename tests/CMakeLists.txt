@@ -13,6 +13,8 @@ add_executable(glint-tests
   self_test_kernel.cpp
   test_context.cpp
   test_volk_host.cpp
+  test_toksvig_mips.cpp
+  toksvig_test_support.cpp
   ${GLINT_VOLK_SOURCE_DIR}/volk.c
 )
 target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})

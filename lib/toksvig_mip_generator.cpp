@@ -1,0 +1,796 @@
+#include <glint/reference/toksvig_mips.h>
+#include <glint/toksvig_mip_generator.h>
+#include <glint_shaders/toksvig_mips_per_level_comp.spv.h>
+#include <glint_shaders/toksvig_mips_single_pass_comp.spv.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "pipelines.h"
+#include "resources.h"
+#include "shader_interface.h"
+#include "sync.h"
+
+namespace glint {
+
+static_assert(sizeof(gpu::ToksvigMipConstants) == 36, "ToksvigMipConstants must match its GLSL layout");
+
+namespace {
+
+constexpr const char* kDesc = "ToksvigMipGeneratorDesc";
+constexpr uint32_t kBindingSource = 0, kBindingRoughness = 1, kBindingNormals = 2, kBindingFactor = 3,
+                   kBindingAlpha = 4, kBindingScratch = 5, kBindingAveragesBelow = 5, kBindingAverages = 6;
+constexpr VkFormat kNormalsFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+constexpr VkFormat kFactorFormat = VK_FORMAT_R16G16_SFLOAT;
+constexpr VkFormat kAlphaFormat = VK_FORMAT_R16_SFLOAT;
+constexpr VkFormat kAveragesFormat = VK_FORMAT_R32G32B32A32_SFLOAT;
+constexpr float kLargestHalf = 65504.0f;
+
+// Where the source is between the barriers of a record: sampled by compute shaders.
+constexpr ImageState kSampled = kSampledByCompute;
+constexpr ImageState kStorageWrite{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                   VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
+constexpr ImageState kStorageReadWrite{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                       VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
+constexpr ImageState kUploadDestination{VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT,
+                                        VK_ACCESS_2_TRANSFER_WRITE_BIT};
+
+std::string formatName(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_UNDEFINED: return "VK_FORMAT_UNDEFINED";
+    case VK_FORMAT_R8_UNORM: return "VK_FORMAT_R8_UNORM";
+    case VK_FORMAT_R8_SRGB: return "VK_FORMAT_R8_SRGB";
+    case VK_FORMAT_R8G8_UNORM: return "VK_FORMAT_R8G8_UNORM";
+    case VK_FORMAT_R8G8_SRGB: return "VK_FORMAT_R8G8_SRGB";
+    case VK_FORMAT_R8G8B8_UNORM: return "VK_FORMAT_R8G8B8_UNORM";
+    case VK_FORMAT_R8G8B8_SRGB: return "VK_FORMAT_R8G8B8_SRGB";
+    case VK_FORMAT_R8G8B8A8_UNORM: return "VK_FORMAT_R8G8B8A8_UNORM";
+    case VK_FORMAT_R8G8B8A8_SRGB: return "VK_FORMAT_R8G8B8A8_SRGB";
+    case VK_FORMAT_B8G8R8A8_UNORM: return "VK_FORMAT_B8G8R8A8_UNORM";
+    case VK_FORMAT_B8G8R8A8_SRGB: return "VK_FORMAT_B8G8R8A8_SRGB";
+    case VK_FORMAT_R16_UNORM: return "VK_FORMAT_R16_UNORM";
+    case VK_FORMAT_R16_SFLOAT: return "VK_FORMAT_R16_SFLOAT";
+    case VK_FORMAT_R16G16_UNORM: return "VK_FORMAT_R16G16_UNORM";
+    case VK_FORMAT_R16G16_SFLOAT: return "VK_FORMAT_R16G16_SFLOAT";
+    case VK_FORMAT_R16G16B16A16_UNORM: return "VK_FORMAT_R16G16B16A16_UNORM";
+    case VK_FORMAT_R16G16B16A16_SFLOAT: return "VK_FORMAT_R16G16B16A16_SFLOAT";
+    case VK_FORMAT_R32_SFLOAT: return "VK_FORMAT_R32_SFLOAT";
+    case VK_FORMAT_R32G32B32A32_SFLOAT: return "VK_FORMAT_R32G32B32A32_SFLOAT";
+    default: return "VkFormat " + std::to_string(int(format));
+  }
+}
+
+bool isSrgb(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_R8_SRGB:
+    case VK_FORMAT_R8G8_SRGB:
+    case VK_FORMAT_R8G8B8_SRGB:
+    case VK_FORMAT_B8G8R8_SRGB:
+    case VK_FORMAT_R8G8B8A8_SRGB:
+    case VK_FORMAT_B8G8R8A8_SRGB:
+    case VK_FORMAT_A8B8G8R8_SRGB_PACK32:
+    case VK_FORMAT_BC1_RGB_SRGB_BLOCK:
+    case VK_FORMAT_BC1_RGBA_SRGB_BLOCK:
+    case VK_FORMAT_BC2_SRGB_BLOCK:
+    case VK_FORMAT_BC3_SRGB_BLOCK:
+    case VK_FORMAT_BC7_SRGB_BLOCK:
+    case VK_FORMAT_ETC2_R8G8B8_SRGB_BLOCK:
+    case VK_FORMAT_ETC2_R8G8B8A1_SRGB_BLOCK:
+    case VK_FORMAT_ETC2_R8G8B8A8_SRGB_BLOCK: return true;
+    default: return false;
+  }
+}
+
+// Channels of the uncompressed formats glint names; 4 for any other (not checked).
+uint32_t channelCount(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_R8_UNORM:
+    case VK_FORMAT_R16_UNORM:
+    case VK_FORMAT_R16_SFLOAT:
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_BC4_UNORM_BLOCK: return 1;
+    case VK_FORMAT_R8G8_UNORM:
+    case VK_FORMAT_R16G16_UNORM:
+    case VK_FORMAT_R16G16_SFLOAT:
+    case VK_FORMAT_R32G32_SFLOAT:
+    case VK_FORMAT_BC5_UNORM_BLOCK: return 2;
+    case VK_FORMAT_R8G8B8_UNORM: return 3;
+    default: return 4;
+  }
+}
+
+// The formats an engine image holding `encoding` may have; the first is the one host texels go into.
+std::vector<VkFormat> formatsFor(NormalEncoding encoding) {
+  switch (encoding) {
+    case NormalEncoding::rgba8Unorm: return {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_B8G8R8A8_UNORM};
+    case NormalEncoding::rgb8Unorm: return {VK_FORMAT_R8G8B8_UNORM};
+    case NormalEncoding::rg8Unorm: return {VK_FORMAT_R8G8_UNORM};
+    case NormalEncoding::rg16Unorm: return {VK_FORMAT_R16G16_UNORM};
+    case NormalEncoding::rgba16Unorm: return {VK_FORMAT_R16G16B16A16_UNORM};
+    case NormalEncoding::rgba16Float: return {VK_FORMAT_R16G16B16A16_SFLOAT};
+    case NormalEncoding::rgba32Float: return {VK_FORMAT_R32G32B32A32_SFLOAT};
+  }
+  return {};
+}
+
+// Host texels of rgb8 are widened to RGBA8 on upload: few devices sample R8G8B8.
+VkFormat hostFormat(NormalEncoding encoding) {
+  return encoding == NormalEncoding::rgb8Unorm ? VK_FORMAT_R8G8B8A8_UNORM : formatsFor(encoding).front();
+}
+
+uint32_t decodeMode(NormalEncoding encoding) {
+  if (isTwoChannel(encoding)) return gpu::kToksvigDecodeUnormXy;
+  if (encoding == NormalEncoding::rgba16Float || encoding == NormalEncoding::rgba32Float)
+    return gpu::kToksvigDecodeFloatXyz;
+  return gpu::kToksvigDecodeUnormXyz;
+}
+
+uint32_t virtualSize(uint32_t size, uint32_t level) { return (size + (1u << level) - 1u) >> level; }
+
+// vec4 slots of the single pass's scratch buffer after its 16-byte header: the tiles' level-6 sums,
+// levels 7.. of the virtual pyramid, and the edge lists of levels 1..6 (toksvig_mips_single_pass.comp).
+VkDeviceSize singlePassScratchBytes(uint32_t width, uint32_t height, uint32_t levels) {
+  VkDeviceSize slots = VkDeviceSize(virtualSize(width, gpu::kToksvigMipTileLevels)) *
+                       virtualSize(height, gpu::kToksvigMipTileLevels);
+  for (uint32_t level = gpu::kToksvigMipTileLevels + 1; level < levels; ++level)
+    slots += VkDeviceSize(virtualSize(width, level)) * virtualSize(height, level);
+  for (uint32_t level = 1; level <= gpu::kToksvigMipTileLevels; ++level)
+    slots += 2 * (VkDeviceSize(virtualSize(width, level)) + virtualSize(height, level));
+  return 16 + slots * 16;
+}
+
+Status invalid(const std::string& message) { return Status::error(ErrorCode::invalidArgument, message); }
+
+std::string sizeText(uint32_t width, uint32_t height) { return std::to_string(width) + " x " + std::to_string(height); }
+
+bool canSample(const detail::ContextState& context, VkFormat format) {
+  VkFormatProperties properties{};
+  context.vk.vkGetPhysicalDeviceFormatProperties(context.physicalDevice, format, &properties);
+  return (properties.optimalTilingFeatures & VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT) != 0;
+}
+
+Status checkEngineImage(const EngineImage& image, const std::string& field, uint32_t width, uint32_t height) {
+  if (image.image == VK_NULL_HANDLE) return invalid(field + ".image is VK_NULL_HANDLE");
+  if ((image.usage & VK_IMAGE_USAGE_SAMPLED_BIT) == 0)
+    return invalid(field + ".usage = 0x" + [&] {
+      char hex[16];
+      std::snprintf(hex, sizeof hex, "%x", image.usage);
+      return std::string(hex);
+    }() + ": lacks VK_IMAGE_USAGE_SAMPLED_BIT (glint samples it)");
+  if (image.width != width || image.height != height)
+    return invalid(field + " is " + sizeText(image.width, image.height) + ", the map is " + sizeText(width, height) +
+                   " (" + kDesc + ".width, .height)");
+  if (isSrgb(image.format))
+    return Status::error(ErrorCode::unsupportedFormat,
+                         field + ".format = " + formatName(image.format) +
+                             ": sRGB decoding would bend the values; create the image (or a view) as UNORM");
+  return {};
+}
+
+Status checkSampleable(const detail::ContextState& context, VkFormat format, const std::string& field) {
+  if (!canSample(context, format))
+    return Status::error(ErrorCode::unsupportedFormat,
+                         field + " = " + formatName(format) + ": this device cannot sample it (optimal tiling)");
+  return {};
+}
+
+Status validate(const detail::ContextState& context, const ToksvigMipGeneratorDesc& desc) {
+  const std::string d = kDesc;
+  const uint32_t maxSize = context.properties.limits.maxImageDimension2D;
+  if (desc.width == 0 || desc.height == 0)
+    return invalid(d + ": size " + sizeText(desc.width, desc.height) + ": width and height must be at least 1");
+  if (desc.width > maxSize || desc.height > maxSize)
+    return invalid(d + ": size " + sizeText(desc.width, desc.height) + " exceeds the device's maxImageDimension2D (" +
+                   std::to_string(maxSize) + ")");
+  if (reference::mipLevelCount(desc.width, desc.height) > gpu::kToksvigMipMaxLevels)
+    return invalid(d + ": size " + sizeText(desc.width, desc.height) + " needs more than " +
+                   std::to_string(gpu::kToksvigMipMaxLevels) + " levels");
+  const NormalEncoding encoding = desc.decoding.encoding;
+  if (bytesPerTexel(encoding) == 0)
+    return invalid(d + ".decoding.encoding = " + std::to_string(uint32_t(encoding)) + ": not a NormalEncoding");
+  if (desc.decoding.green != GreenConvention::openGL && desc.decoding.green != GreenConvention::directX)
+    return invalid(d + ".decoding.green = " + std::to_string(uint32_t(desc.decoding.green)) + ": not a GreenConvention");
+
+  if (desc.source == MipSource::engineImage) {
+    if (Status s = checkEngineImage(desc.sourceImage, d + ".sourceImage", desc.width, desc.height); !s) return s;
+    bool matches = false;
+    std::string accepted;
+    for (VkFormat format : formatsFor(encoding)) {
+      matches |= format == desc.sourceImage.format;
+      accepted += (accepted.empty() ? "" : " or ") + formatName(format);
+    }
+    if (!matches)
+      return Status::error(ErrorCode::unsupportedFormat, d + ".sourceImage.format = " +
+                                                             formatName(desc.sourceImage.format) + " does not hold " +
+                                                             toString(encoding) + " (" + accepted + ")");
+    if (Status s = checkSampleable(context, desc.sourceImage.format, d + ".sourceImage.format"); !s) return s;
+  } else if (desc.source == MipSource::host) {
+    if (Status s = checkSampleable(context, hostFormat(encoding), d + ".decoding.encoding " + toString(encoding) +
+                                                                      " needs");
+        !s)
+      return s;
+  } else {
+    return invalid(d + ".source = " + std::to_string(uint32_t(desc.source)) + ": not a MipSource");
+  }
+
+  if (!std::isfinite(desc.exponent) || desc.exponent < 0.0f || desc.exponent > kLargestHalf)
+    return invalid(d + ".exponent = " + std::to_string(desc.exponent) +
+                   ": must be 0 (no factor chain) or a Blinn-Phong exponent up to 65504");
+
+  switch (desc.roughness) {
+    case RoughnessSource::none: break;
+    case RoughnessSource::constant:
+      if (!(desc.baseAlpha >= 0.0f && desc.baseAlpha <= 1.0f))
+        return invalid(d + ".baseAlpha = " + std::to_string(desc.baseAlpha) + ": a GGX alpha is in [0, 1]");
+      break;
+    case RoughnessSource::host:
+      if (Status s = checkSampleable(context, VK_FORMAT_R32_SFLOAT, d + ".roughness host needs"); !s) return s;
+      break;
+    case RoughnessSource::engineImage: {
+      const EngineImage& image = desc.roughnessImage;
+      if (Status s = checkEngineImage(image, d + ".roughnessImage", desc.width, desc.height); !s) return s;
+      if (Status s = checkSampleable(context, image.format, d + ".roughnessImage.format"); !s) return s;
+      if (desc.roughnessChannel >= channelCount(image.format))
+        return invalid(d + ".roughnessChannel = " + std::to_string(desc.roughnessChannel) + ": " +
+                       formatName(image.format) + " has " + std::to_string(channelCount(image.format)) + " channel(s)");
+      break;
+    }
+    default: return invalid(d + ".roughness = " + std::to_string(uint32_t(desc.roughness)) + ": not a RoughnessSource");
+  }
+  if (desc.roughness != RoughnessSource::none && desc.roughnessUnit != RoughnessUnit::perceptual &&
+      desc.roughnessUnit != RoughnessUnit::alpha)
+    return invalid(d + ".roughnessUnit = " + std::to_string(uint32_t(desc.roughnessUnit)) + ": not a RoughnessUnit");
+
+  if (desc.path != MipPath::singlePass && desc.path != MipPath::perLevel)
+    return invalid(d + ".path = " + std::to_string(uint32_t(desc.path)) + ": not a MipPath");
+  const uint32_t storageImages = desc.path == MipPath::singlePass ? 3 * gpu::kToksvigMipMaxLevels : 5;
+  if (context.properties.limits.maxPerStageDescriptorStorageImages < storageImages)
+    return Status::error(ErrorCode::missingFeature,
+                         d + ".path: needs " + std::to_string(storageImages) +
+                             " storage images per stage, the device allows " +
+                             std::to_string(context.properties.limits.maxPerStageDescriptorStorageImages) +
+                             (desc.path == MipPath::singlePass ? " (MipPath::perLevel needs 5)" : ""));
+  return {};
+}
+
+bool sameSubresource(const EngineImage& a, const EngineImage& b) {
+  return a.image == b.image && a.mipLevel == b.mipLevel && a.arrayLayer == b.arrayLayer;
+}
+
+bool isOutputLayout(VkImageLayout layout) {
+  return layout == VK_IMAGE_LAYOUT_GENERAL || layout == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL ||
+         layout == VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL || layout == VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+}
+
+bool keepsContents(VkImageLayout layout) {
+  return layout != VK_IMAGE_LAYOUT_UNDEFINED && layout != VK_IMAGE_LAYOUT_PREINITIALIZED;
+}
+
+// An image glint writes and overwrites whole each record: its old contents are discarded (UNDEFINED),
+// after whatever last touched it.
+ImageState discarding(const ImageState& last) { return {VK_IMAGE_LAYOUT_UNDEFINED, last.stages, last.access}; }
+
+}  // namespace
+
+struct ToksvigMipGenerator::State {
+  const detail::ContextState* context = nullptr;
+  ToksvigMipGeneratorDesc desc;
+  uint32_t levels = 0;
+  gpu::ToksvigMipConstants constants{};
+  VkSampler sampler = VK_NULL_HANDLE;
+
+  // The source and roughness maps: views of the engine's images (owned here), or upload images.
+  VkImageView engineSourceView = VK_NULL_HANDLE;
+  VkImageView engineRoughnessView = VK_NULL_HANDLE;
+  bool roughnessIsSource = false;  // one engine image holds both (e.g. normal xy in RG, roughness in B)
+  detail::GpuImage hostSource;
+  detail::GpuBuffer hostSourceStaging;
+  ImageState hostSourceState;
+  bool hostSourceUploaded = false;
+  detail::GpuImage hostRoughness;
+  detail::GpuBuffer hostRoughnessStaging;
+  ImageState hostRoughnessState;
+  bool hostRoughnessUploaded = false;
+
+  // Outputs; the chains not asked for are 1 x 1 stand-ins, so every binding is filled.
+  detail::GpuImage normals, factor, alpha;
+  MipChainImage normalsOut, factorOut, alphaOut;
+  std::vector<VkImageView> normalViews, factorViews, alphaViews;  // one per level
+  ImageState outputState;
+  ImageState standInState;  // stand-ins stay in GENERAL
+
+  // perLevel: fp32 averages of levels 1.. (image level k holds chain level k + 1).
+  detail::GpuImage averages;
+  std::vector<VkImageView> averageViews;
+  ImageState averagesState;
+  // singlePass: counter, tile sums and edge lists.
+  detail::GpuBuffer scratch;
+
+  detail::ComputePipeline pipeline;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  std::vector<VkDescriptorSet> sets;  // singlePass: one; perLevel: one per level
+
+  ~State();
+  Status create();
+  Status createOutputs();
+  Status createPipeline();
+  Status writeDescriptors();
+  VkImageView sourceView() const { return engineSourceView != VK_NULL_HANDLE ? engineSourceView : hostSource.view; }
+  VkImageView roughnessView() const {
+    if (desc.roughness == RoughnessSource::host) return hostRoughness.view;
+    if (desc.roughness == RoughnessSource::engineImage && !roughnessIsSource) return engineRoughnessView;
+    return sourceView();
+  }
+  Result<detail::GpuImage> createChain(VkFormat format, uint32_t width, uint32_t height, uint32_t mipLevels,
+                                       VkImageUsageFlags usage, const char* name, std::vector<VkImageView>* views);
+  Result<VkImageView> createEngineView(const EngineImage& image, const char* name);
+  void recordUploads(VkCommandBuffer cmd, const ToksvigMipRecordDesc& record, std::vector<VkImageMemoryBarrier2>& before);
+  void recordSinglePass(VkCommandBuffer cmd);
+  void recordPerLevel(VkCommandBuffer cmd);
+};
+
+ToksvigMipGenerator::State::~State() {
+  if (context == nullptr) return;
+  const detail::VulkanFunctions& vk = context->vk;
+  const VkDevice device = context->device;
+  if (pool != VK_NULL_HANDLE) vk.vkDestroyDescriptorPool(device, pool, context->allocator);
+  detail::destroy(*context, pipeline);
+  for (auto* views : {&normalViews, &factorViews, &alphaViews, &averageViews})
+    for (VkImageView view : *views) vk.vkDestroyImageView(device, view, context->allocator);
+  for (detail::GpuImage* image : {&normals, &factor, &alpha, &averages, &hostSource, &hostRoughness})
+    detail::destroy(*context, *image);
+  for (detail::GpuBuffer* buffer : {&scratch, &hostSourceStaging, &hostRoughnessStaging}) detail::destroy(*context, *buffer);
+  if (engineSourceView != VK_NULL_HANDLE) vk.vkDestroyImageView(device, engineSourceView, context->allocator);
+  if (engineRoughnessView != VK_NULL_HANDLE) vk.vkDestroyImageView(device, engineRoughnessView, context->allocator);
+  if (sampler != VK_NULL_HANDLE) vk.vkDestroySampler(device, sampler, context->allocator);
+}
+
+Result<detail::GpuImage> ToksvigMipGenerator::State::createChain(VkFormat format, uint32_t width, uint32_t height,
+                                                                  uint32_t mipLevels, VkImageUsageFlags usage,
+                                                                  const char* name, std::vector<VkImageView>* views) {
+  detail::ImageDesc imageDesc;
+  imageDesc.format = format;
+  imageDesc.width = width;
+  imageDesc.height = height;
+  imageDesc.mipLevels = mipLevels;
+  imageDesc.usage = usage;
+  imageDesc.name = name;
+  Result<detail::GpuImage> image = detail::createImage(*context, imageDesc);
+  if (!image || views == nullptr) return image;
+  for (uint32_t level = 0; level < mipLevels; ++level) {
+    Result<VkImageView> view = detail::createMipView(*context, image.value(), level);
+    if (!view) {
+      detail::destroy(*context, image.value());
+      return view.status();
+    }
+    views->push_back(view.value());
+  }
+  return image;
+}
+
+Result<VkImageView> ToksvigMipGenerator::State::createEngineView(const EngineImage& image, const char* name) {
+  VkImageViewCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  info.image = image.image;
+  info.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  info.format = image.format;
+  info.subresourceRange = detail::colorRange(image.mipLevel, 1, image.arrayLayer, 1);
+  VkImageView view = VK_NULL_HANDLE;
+  const VkResult result = context->vk.vkCreateImageView(context->device, &info, context->allocator, &view);
+  if (result != VK_SUCCESS) return Status::vulkan(result, std::string("vkCreateImageView(") + name + ")");
+  return view;
+}
+
+Status ToksvigMipGenerator::State::createOutputs() {
+  const VkImageUsageFlags outputUsage =
+      VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  const uint32_t w = desc.width, h = desc.height;
+  struct Output {
+    detail::GpuImage* image;
+    MipChainImage* out;
+    std::vector<VkImageView>* views;
+    VkFormat format;
+    bool wanted;
+    const char* name;
+  };
+  const Output outputs[] = {
+      {&normals, &normalsOut, &normalViews, kNormalsFormat, true, "Toksvig normal mips"},
+      {&factor, &factorOut, &factorViews, kFactorFormat, desc.exponent > 0.0f, "Toksvig factor mips"},
+      {&alpha, &alphaOut, &alphaViews, kAlphaFormat, desc.roughness != RoughnessSource::none, "GGX alpha mips"},
+  };
+  for (const Output& output : outputs) {
+    Result<detail::GpuImage> image =
+        output.wanted ? createChain(output.format, w, h, levels, outputUsage, output.name, output.views)
+                      : createChain(output.format, 1, 1, 1, VK_IMAGE_USAGE_STORAGE_BIT, output.name, output.views);
+    if (!image) return image.status();
+    *output.image = image.value();
+    if (output.wanted) *output.out = {image->image, image->view, output.format, w, h, levels};
+  }
+
+  if (desc.source == MipSource::host) {
+    Result<detail::GpuImage> image =
+        createChain(hostFormat(desc.decoding.encoding), w, h, 1,
+                    VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "normal map upload", nullptr);
+    if (!image) return image.status();
+    hostSource = image.value();
+    const uint32_t texelBytes = detail::bytesPerTexel(hostSource.format);
+    Result<detail::GpuBuffer> staging =
+        detail::createBuffer(*context, VkDeviceSize(w) * h * texelBytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                             detail::MemoryUse::hostVisible, "normal map staging");
+    if (!staging) return staging.status();
+    hostSourceStaging = staging.value();
+  } else {
+    Result<VkImageView> view = createEngineView(desc.sourceImage, "normal map source");
+    if (!view) return view.status();
+    engineSourceView = view.value();
+  }
+  if (desc.roughness == RoughnessSource::host) {
+    Result<detail::GpuImage> image = createChain(VK_FORMAT_R32_SFLOAT, w, h, 1,
+                                                 VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                                                 "roughness upload", nullptr);
+    if (!image) return image.status();
+    hostRoughness = image.value();
+    Result<detail::GpuBuffer> staging =
+        detail::createBuffer(*context, VkDeviceSize(w) * h * sizeof(float), VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+                             detail::MemoryUse::hostVisible, "roughness staging");
+    if (!staging) return staging.status();
+    hostRoughnessStaging = staging.value();
+  } else if (desc.roughness == RoughnessSource::engineImage) {
+    roughnessIsSource = desc.source == MipSource::engineImage && sameSubresource(desc.roughnessImage, desc.sourceImage);
+    if (!roughnessIsSource) {
+      Result<VkImageView> view = createEngineView(desc.roughnessImage, "roughness source");
+      if (!view) return view.status();
+      engineRoughnessView = view.value();
+    }
+  }
+
+  if (desc.path == MipPath::perLevel) {
+    // At least one level, so that every descriptor set has an image to bind even for a 1 x 1 map.
+    Result<detail::GpuImage> image =
+        createChain(kAveragesFormat, reference::mipSize(w, 1), reference::mipSize(h, 1), levels > 1 ? levels - 1 : 1,
+                    VK_IMAGE_USAGE_STORAGE_BIT, "Toksvig fp32 averages", &averageViews);
+    if (!image) return image.status();
+    averages = image.value();
+  } else {
+    Result<detail::GpuBuffer> buffer =
+        detail::createBuffer(*context, singlePassScratchBytes(w, h, levels),
+                             VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT,
+                             detail::MemoryUse::deviceLocal, "Toksvig single-pass scratch");
+    if (!buffer) return buffer.status();
+    scratch = buffer.value();
+  }
+
+  VkSamplerCreateInfo samplerInfo{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  samplerInfo.magFilter = VK_FILTER_NEAREST;
+  samplerInfo.minFilter = VK_FILTER_NEAREST;
+  samplerInfo.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  samplerInfo.addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  samplerInfo.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  samplerInfo.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  const VkResult result = context->vk.vkCreateSampler(context->device, &samplerInfo, context->allocator, &sampler);
+  if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateSampler(Toksvig mip source)");
+  return {};
+}
+
+namespace {
+
+std::vector<VkDescriptorSetLayoutBinding> bindingsFor(MipPath path) {
+  using detail::computeBinding;
+  const uint32_t count = path == MipPath::singlePass ? gpu::kToksvigMipMaxLevels : 1;
+  std::vector<VkDescriptorSetLayoutBinding> bindings = {
+      computeBinding(kBindingSource, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
+      computeBinding(kBindingRoughness, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER),
+      computeBinding(kBindingNormals, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, count),
+      computeBinding(kBindingFactor, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, count),
+      computeBinding(kBindingAlpha, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, count),
+  };
+  if (path == MipPath::singlePass) {
+    bindings.push_back(computeBinding(kBindingScratch, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER));
+  } else {
+    bindings.push_back(computeBinding(kBindingAveragesBelow, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE));
+    bindings.push_back(computeBinding(kBindingAverages, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE));
+  }
+  return bindings;
+}
+
+struct Specialization {
+  uint32_t decode;
+  VkBool32 flipGreen;
+  VkBool32 renormalize;
+  uint32_t roughness;
+  VkBool32 roughnessIsPerceptual;
+  VkBool32 writeFactor;
+};
+
+}  // namespace
+
+Status ToksvigMipGenerator::State::createPipeline() {
+  const std::vector<VkDescriptorSetLayoutBinding> bindings = bindingsFor(desc.path);
+  Specialization specialization{};
+  specialization.decode = decodeMode(desc.decoding.encoding);
+  specialization.flipGreen = desc.decoding.green == GreenConvention::directX;
+  specialization.renormalize = desc.decoding.renormalize;
+  specialization.roughness = desc.roughness == RoughnessSource::none       ? gpu::kToksvigRoughnessNone
+                             : desc.roughness == RoughnessSource::constant ? gpu::kToksvigRoughnessConstant
+                                                                           : gpu::kToksvigRoughnessMap;
+  specialization.roughnessIsPerceptual = desc.roughnessUnit == RoughnessUnit::perceptual;
+  specialization.writeFactor = desc.exponent > 0.0f;
+  const VkSpecializationMapEntry entries[] = {
+      {0, offsetof(Specialization, decode), sizeof(uint32_t)},
+      {1, offsetof(Specialization, flipGreen), sizeof(VkBool32)},
+      {2, offsetof(Specialization, renormalize), sizeof(VkBool32)},
+      {3, offsetof(Specialization, roughness), sizeof(uint32_t)},
+      {4, offsetof(Specialization, roughnessIsPerceptual), sizeof(VkBool32)},
+      {5, offsetof(Specialization, writeFactor), sizeof(VkBool32)},
+  };
+  detail::ComputePipelineDesc pipelineDesc;
+  pipelineDesc.name = desc.path == MipPath::singlePass ? "Toksvig mips (single pass)" : "Toksvig mips (per level)";
+  pipelineDesc.spirv = desc.path == MipPath::singlePass ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_comp)
+                                                        : std::span<const uint32_t>(spirv::toksvig_mips_per_level_comp);
+  pipelineDesc.bindings = bindings;
+  pipelineDesc.pushConstantSize = sizeof(gpu::ToksvigMipConstants);
+  pipelineDesc.specializationEntries = entries;
+  pipelineDesc.specializationData = &specialization;
+  pipelineDesc.specializationSize = sizeof specialization;
+  Result<detail::ComputePipeline> created = detail::createComputePipeline(*context, pipelineDesc);
+  if (!created) return created.status();
+  pipeline = created.value();
+
+  const uint32_t setCount = desc.path == MipPath::singlePass ? 1 : levels;
+  Result<VkDescriptorPool> createdPool = detail::createDescriptorPool(*context, bindings, setCount, pipelineDesc.name);
+  if (!createdPool) return createdPool.status();
+  pool = createdPool.value();
+  for (uint32_t i = 0; i < setCount; ++i) {
+    Result<VkDescriptorSet> set = detail::allocateDescriptorSet(*context, pool, pipeline.setLayout, pipelineDesc.name);
+    if (!set) return set.status();
+    sets.push_back(set.value());
+  }
+  return {};
+}
+
+Status ToksvigMipGenerator::State::writeDescriptors() {
+  // A view of `level` of a chain; the stand-ins (and the unused tail of the single pass's arrays) bind
+  // their last view: never written, since the shader writes only levels that exist and chains asked for.
+  auto viewOf = [](const std::vector<VkImageView>& views, uint32_t level) {
+    return views[level < views.size() ? level : views.size() - 1];
+  };
+  for (uint32_t s = 0; s < sets.size(); ++s) {
+    detail::DescriptorWriter writer(sets[s]);
+    writer.sampledImage(kBindingSource, sourceView(), sampler);
+    writer.sampledImage(kBindingRoughness, roughnessView(), sampler);
+    if (desc.path == MipPath::singlePass) {
+      for (uint32_t level = 0; level < gpu::kToksvigMipMaxLevels; ++level) {
+        writer.storageImage(kBindingNormals, viewOf(normalViews, level), level);
+        writer.storageImage(kBindingFactor, viewOf(factorViews, level), level);
+        writer.storageImage(kBindingAlpha, viewOf(alphaViews, level), level);
+      }
+      writer.storageBuffer(kBindingScratch, scratch.buffer);
+    } else {
+      // Set s writes level s; it reads the averages of level s - 1 (held at image level s - 2).
+      writer.storageImage(kBindingNormals, viewOf(normalViews, s));
+      writer.storageImage(kBindingFactor, viewOf(factorViews, s));
+      writer.storageImage(kBindingAlpha, viewOf(alphaViews, s));
+      writer.storageImage(kBindingAveragesBelow, viewOf(averageViews, s >= 2 ? s - 2 : 0));
+      writer.storageImage(kBindingAverages, viewOf(averageViews, s >= 1 ? s - 1 : 0));
+    }
+    writer.update(*context);
+  }
+  return {};
+}
+
+Status ToksvigMipGenerator::State::create() {
+  levels = reference::mipLevelCount(desc.width, desc.height);
+  constants.width = desc.width;
+  constants.height = desc.height;
+  constants.levelCount = levels;
+  constants.tilesX = virtualSize(desc.width, gpu::kToksvigMipTileLevels);
+  constants.tilesY = virtualSize(desc.height, gpu::kToksvigMipTileLevels);
+  constants.roughnessChannel = desc.roughness == RoughnessSource::engineImage ? desc.roughnessChannel : 0;
+  constants.exponent = desc.exponent;
+  constants.baseAlpha = desc.baseAlpha;
+  if (Status s = createOutputs(); !s) return s;
+  if (Status s = createPipeline(); !s) return s;
+  return writeDescriptors();
+}
+
+Result<ToksvigMipGenerator> ToksvigMipGenerator::create(Context& context, const ToksvigMipGeneratorDesc& desc) {
+  const detail::ContextState& c = context.state();
+  if (Status s = validate(c, desc); !s) return s;
+  auto state = std::make_unique<State>();
+  state->context = &c;
+  state->desc = desc;
+  if (Status s = state->create(); !s) return s;  // the State's destructor frees what was made
+  return ToksvigMipGenerator(std::move(state));
+}
+
+namespace {
+
+Status checkRecord(const ToksvigMipGeneratorDesc& desc, const ToksvigMipRecordDesc& record, bool sourceUploaded,
+                   bool roughnessUploaded) {
+  const std::string r = "ToksvigMipRecordDesc";
+  const size_t texels = size_t(desc.width) * desc.height;
+  if (desc.source == MipSource::host) {
+    const size_t bytes = texels * bytesPerTexel(desc.decoding.encoding);
+    if (record.hostPixels.empty() && !sourceUploaded)
+      return invalid(r + ".hostPixels is empty and no texels were uploaded before");
+    if (!record.hostPixels.empty() && record.hostPixels.size() != bytes)
+      return invalid(r + ".hostPixels: " + std::to_string(record.hostPixels.size()) + " bytes, " +
+                     sizeText(desc.width, desc.height) + " texels of " + toString(desc.decoding.encoding) + " take " +
+                     std::to_string(bytes));
+  } else {
+    if (!keepsContents(record.sourceBefore.layout))
+      return invalid(r + ".sourceBefore.layout = " + std::to_string(int(record.sourceBefore.layout)) +
+                     ": the normal map would be discarded (give the layout it is in)");
+    if (!keepsContents(record.sourceAfter.layout))
+      return invalid(r + ".sourceAfter.layout = " + std::to_string(int(record.sourceAfter.layout)) +
+                     ": not a layout to hand an image back in");
+  }
+  if (desc.roughness == RoughnessSource::host) {
+    if (record.hostRoughness.empty() && !roughnessUploaded)
+      return invalid(r + ".hostRoughness is empty and no roughness was uploaded before");
+    if (!record.hostRoughness.empty() && record.hostRoughness.size() != texels)
+      return invalid(r + ".hostRoughness: " + std::to_string(record.hostRoughness.size()) + " values for " +
+                     sizeText(desc.width, desc.height) + " texels");
+  } else if (desc.roughness == RoughnessSource::engineImage &&
+             !(desc.source == MipSource::engineImage && sameSubresource(desc.roughnessImage, desc.sourceImage))) {
+    if (!keepsContents(record.roughnessBefore.layout))
+      return invalid(r + ".roughnessBefore.layout = " + std::to_string(int(record.roughnessBefore.layout)) +
+                     ": the roughness map would be discarded (give the layout it is in)");
+    if (!keepsContents(record.roughnessAfter.layout))
+      return invalid(r + ".roughnessAfter.layout = " + std::to_string(int(record.roughnessAfter.layout)) +
+                     ": not a layout to hand an image back in");
+  }
+  if (!isOutputLayout(record.outputsAfter.layout))
+    return invalid(r + ".outputsAfter.layout = " + std::to_string(int(record.outputsAfter.layout)) +
+                   ": the outputs can be left in GENERAL, SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or "
+                   "TRANSFER_SRC_OPTIMAL");
+  return {};
+}
+
+void copyBufferToImage(const detail::VulkanFunctions& vk, VkCommandBuffer cmd, const detail::GpuBuffer& buffer,
+                       const detail::GpuImage& image) {
+  VkBufferImageCopy copy{};
+  copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  copy.imageExtent = {image.width, image.height, 1};
+  vk.vkCmdCopyBufferToImage(cmd, buffer.buffer, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &copy);
+}
+
+}  // namespace
+
+// Host texels into the staging buffers now, and the copies into the upload images into `cmd`; the
+// barriers that make the uploads readable join `before`.
+void ToksvigMipGenerator::State::recordUploads(VkCommandBuffer cmd, const ToksvigMipRecordDesc& record,
+                                                std::vector<VkImageMemoryBarrier2>& before) {
+  const detail::VulkanFunctions& vk = context->vk;
+  std::vector<VkImageMemoryBarrier2> toCopy;
+  const bool uploadSource = desc.source == MipSource::host && !record.hostPixels.empty();
+  const bool uploadRoughness = desc.roughness == RoughnessSource::host && !record.hostRoughness.empty();
+  if (uploadSource) {
+    std::byte* staging = static_cast<std::byte*>(hostSourceStaging.mapped);
+    if (desc.decoding.encoding == NormalEncoding::rgb8Unorm) {
+      const size_t texels = size_t(desc.width) * desc.height;
+      for (size_t i = 0; i < texels; ++i) {
+        std::memcpy(staging + 4 * i, record.hostPixels.data() + 3 * i, 3);
+        staging[4 * i + 3] = std::byte{255};
+      }
+    } else {
+      std::memcpy(staging, record.hostPixels.data(), record.hostPixels.size());
+    }
+    toCopy.push_back(detail::imageBarrier(hostSource.image, discarding(hostSourceState), kUploadDestination));
+  }
+  if (uploadRoughness) {
+    std::memcpy(hostRoughnessStaging.mapped, record.hostRoughness.data(), record.hostRoughness.size_bytes());
+    toCopy.push_back(detail::imageBarrier(hostRoughness.image, discarding(hostRoughnessState), kUploadDestination));
+  }
+  detail::pipelineBarrier(vk, cmd, toCopy);
+  if (uploadSource) {
+    copyBufferToImage(vk, cmd, hostSourceStaging, hostSource);
+    before.push_back(detail::imageBarrier(hostSource.image, kUploadDestination, kSampled));
+    hostSourceState = kSampled;
+    hostSourceUploaded = true;
+  }
+  if (uploadRoughness) {
+    copyBufferToImage(vk, cmd, hostRoughnessStaging, hostRoughness);
+    before.push_back(detail::imageBarrier(hostRoughness.image, kUploadDestination, kSampled));
+    hostRoughnessState = kSampled;
+    hostRoughnessUploaded = true;
+  }
+}
+
+void ToksvigMipGenerator::State::recordSinglePass(VkCommandBuffer cmd) {
+  detail::bindCompute(*context, cmd, pipeline, sets[0]);
+  detail::pushConstants(*context, cmd, pipeline, constants);
+  context->vk.vkCmdDispatch(cmd, constants.tilesX, constants.tilesY, 1);
+}
+
+void ToksvigMipGenerator::State::recordPerLevel(VkCommandBuffer cmd) {
+  for (uint32_t level = 0; level < levels; ++level) {
+    // Each level reads the fp32 averages the dispatch before wrote.
+    if (level > 0) detail::computeToComputeBarrier(context->vk, cmd);
+    gpu::ToksvigMipConstants levelConstants = constants;
+    levelConstants.level = level;
+    detail::bindCompute(*context, cmd, pipeline, sets[level]);
+    detail::pushConstants(*context, cmd, pipeline, levelConstants);
+    context->vk.vkCmdDispatch(cmd, detail::divideRoundingUp(reference::mipSize(desc.width, level), gpu::kToksvigMipGroupSize),
+                              detail::divideRoundingUp(reference::mipSize(desc.height, level), gpu::kToksvigMipGroupSize),
+                              1);
+  }
+}
+
+Status ToksvigMipGenerator::record(VkCommandBuffer cmd, const ToksvigMipRecordDesc& record) {
+  State& s = *state_;
+  if (cmd == VK_NULL_HANDLE) return invalid("ToksvigMipGenerator::record: cmd is VK_NULL_HANDLE");
+  if (Status status = checkRecord(s.desc, record, s.hostSourceUploaded, s.hostRoughnessUploaded); !status)
+    return status;
+  const detail::VulkanFunctions& vk = s.context->vk;
+
+  std::vector<VkImageMemoryBarrier2> before;
+  std::vector<VkMemoryBarrier2> memory;
+  if (s.desc.path == MipPath::singlePass) {
+    // The counter goes back to 0 after the previous record's dispatch is done with the buffer.
+    const VkMemoryBarrier2 toFill = detail::memoryBarrier(
+        VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT,
+        VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+    detail::pipelineBarrier(vk, cmd, {}, std::span(&toFill, 1));
+    vk.vkCmdFillBuffer(cmd, s.scratch.buffer, 0, 16, 0);
+    memory.push_back(detail::memoryBarrier(
+        VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+        VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT));
+  } else {
+    before.push_back(detail::imageBarrier(s.averages.image, discarding(s.averagesState), kStorageReadWrite));
+    s.averagesState = kStorageReadWrite;
+  }
+  s.recordUploads(cmd, record, before);
+
+  const VkImageSubresourceRange sourceRange =
+      detail::colorRange(s.desc.sourceImage.mipLevel, 1, s.desc.sourceImage.arrayLayer, 1);
+  const VkImageSubresourceRange roughnessRange =
+      detail::colorRange(s.desc.roughnessImage.mipLevel, 1, s.desc.roughnessImage.arrayLayer, 1);
+  const bool engineSource = s.desc.source == MipSource::engineImage;
+  const bool engineRoughness = s.desc.roughness == RoughnessSource::engineImage && !s.roughnessIsSource;
+  if (engineSource) before.push_back(detail::imageBarrier(s.desc.sourceImage.image, record.sourceBefore, kSampled, sourceRange));
+  if (engineRoughness)
+    before.push_back(detail::imageBarrier(s.desc.roughnessImage.image, record.roughnessBefore, kSampled, roughnessRange));
+
+  // Outputs (and stand-ins) are overwritten whole: discard, after whatever read them last.
+  std::vector<VkImageMemoryBarrier2> after;
+  const std::pair<const detail::GpuImage*, bool> outputs[] = {{&s.normals, true},
+                                                              {&s.factor, s.desc.exponent > 0.0f},
+                                                              {&s.alpha, s.desc.roughness != RoughnessSource::none}};
+  for (const auto& [image, wanted] : outputs) {
+    before.push_back(detail::imageBarrier(image->image, discarding(wanted ? s.outputState : s.standInState), kStorageWrite));
+    if (wanted) after.push_back(detail::imageBarrier(image->image, kStorageWrite, record.outputsAfter));
+  }
+  s.standInState = kStorageWrite;
+  detail::pipelineBarrier(vk, cmd, before, memory);
+
+  if (s.desc.path == MipPath::singlePass) {
+    s.recordSinglePass(cmd);
+  } else {
+    s.recordPerLevel(cmd);
+  }
+
+  if (engineSource) after.push_back(detail::imageBarrier(s.desc.sourceImage.image, kSampled, record.sourceAfter, sourceRange));
+  if (engineRoughness)
+    after.push_back(detail::imageBarrier(s.desc.roughnessImage.image, kSampled, record.roughnessAfter, roughnessRange));
+  detail::pipelineBarrier(vk, cmd, after);
+  s.outputState = record.outputsAfter;
+  return {};
+}
+
+ToksvigMipGenerator::ToksvigMipGenerator(std::unique_ptr<State> state) : state_(std::move(state)) {}
+ToksvigMipGenerator::ToksvigMipGenerator(ToksvigMipGenerator&&) noexcept = default;
+ToksvigMipGenerator& ToksvigMipGenerator::operator=(ToksvigMipGenerator&&) noexcept = default;
+ToksvigMipGenerator::~ToksvigMipGenerator() = default;
+
+const MipChainImage& ToksvigMipGenerator::normalMips() const { return state_->normalsOut; }
+const MipChainImage& ToksvigMipGenerator::toksvigFactorMips() const { return state_->factorOut; }
+const MipChainImage& ToksvigMipGenerator::ggxAlphaMips() const { return state_->alphaOut; }
+uint32_t ToksvigMipGenerator::levelCount() const { return state_->levels; }
+MipPath ToksvigMipGenerator::path() const { return state_->desc.path; }
+const ImageState& ToksvigMipGenerator::outputState() const { return state_->outputState; }
+
+}  // namespace glint

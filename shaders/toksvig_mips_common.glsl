@@ -1,0 +1,83 @@
+// What both Toksvig mip paths share (toksvig_mips_per_level.comp, toksvig_mips_single_pass.comp): the
+// variant constants, the decode of a base texel, and what one averaged texel becomes in each output.
+// The contract is glint/toksvig_mip_generator.h and glint/reference/toksvig_mips.h; the formulas are
+// glint/toksvig.glsl's.
+#ifndef GLINT_TOKSVIG_MIPS_COMMON_GLSL
+#define GLINT_TOKSVIG_MIPS_COMMON_GLSL
+
+#include "glint/toksvig.glsl"
+#include "shader_interface.h"
+
+layout(constant_id = 0) const uint kDecode = kToksvigDecodeUnormXyz;
+layout(constant_id = 1) const bool kFlipGreen = false;
+layout(constant_id = 2) const bool kRenormalize = true;
+layout(constant_id = 3) const uint kRoughness = kToksvigRoughnessNone;
+layout(constant_id = 4) const bool kRoughnessIsPerceptual = true;
+layout(constant_id = 5) const bool kWriteFactor = false;
+
+// Read with texelFetch: the sampler is never used to filter. UNORM formats arrive as c / (2^bits - 1).
+layout(binding = 0) uniform sampler2D sourceMap;
+layout(binding = 1) uniform sampler2D roughnessMap;  // the source again when there is no roughness map
+
+layout(push_constant) uniform Block { ToksvigMipConstants pc; };
+
+uint mipSize(uint size, uint level) { return max(size >> level, 1u); }
+
+// Base texels along an axis that texel i of `level` covers: 2^level, except the level's last texel,
+// which also takes what floor sizing leaves over (reference::mipFootprint).
+uint footprintSize(uint size, uint level, uint i) {
+  return i + 1u == mipSize(size, level) ? size - (i << level) : (1u << level);
+}
+
+float footprintArea(uint level, uvec2 p) {
+  return float(footprintSize(pc.width, level, p.x)) * float(footprintSize(pc.height, level, p.y));
+}
+
+// xyz: the decoded base normal (glint/normal_map.h); w: the base alpha^2 when a roughness map is read.
+vec4 decodeBase(ivec2 p) {
+  vec4 texel = texelFetch(sourceMap, p, 0);
+  vec3 n;
+  if (kDecode == kToksvigDecodeFloatXyz) {
+    n = texel.xyz;
+  } else if (kDecode == kToksvigDecodeUnormXy) {
+    n.xy = texel.xy * 2.0 - 1.0;
+    n.z = sqrt(max(1.0 - dot(n.xy, n.xy), 0.0));
+  } else {
+    n = texel.xyz * 2.0 - 1.0;
+  }
+  if (kFlipGreen) n.y = -n.y;
+  if (any(isnan(n)) || any(isinf(n))) {
+    n = vec3(0.0);
+  } else {
+    // Scaled by the largest component first, so a finite but huge float normal cannot overflow.
+    float largest = max(max(abs(n.x), abs(n.y)), abs(n.z));
+    if (largest > 0.0 && kRenormalize) {
+      vec3 scaled = n / largest;
+      n = scaled / length(scaled);
+    }
+  }
+  float alphaSquared = 0.0;
+  if (kRoughness == kToksvigRoughnessMap) {
+    float roughness = texelFetch(roughnessMap, p, 0)[pc.roughnessChannel];
+    roughness = isnan(roughness) || isinf(roughness) ? 1.0 : clamp(roughness, 0.0, 1.0);
+    float alpha = kRoughnessIsPerceptual ? roughness * roughness : roughness;
+    alphaSquared = alpha * alpha;
+  }
+  return vec4(n, alphaSquared);
+}
+
+// mean: the average over a texel's footprint of decodeBase (fp32). The outputs:
+// normals (Na, 1 - |Na|), computed before fp16 storage so the shortening keeps its precision.
+vec4 normalTexel(vec4 mean) { return vec4(mean.xyz, 1.0 - length(mean.xyz)); }
+// (ft, ft s)
+vec4 factorTexel(vec4 mean) {
+  float ft = toksvigFactor(length(mean.xyz), pc.exponent);
+  return vec4(ft, ft * pc.exponent, 0.0, 0.0);
+}
+// alpha'
+vec4 alphaTexel(vec4 mean) {
+  float alpha = kRoughness == kToksvigRoughnessMap ? sqrt(max(mean.w, 0.0)) : pc.baseAlpha;
+  return vec4(toksvigGgxAlpha(alpha, length(mean.xyz)), 0.0, 0.0, 0.0);
+}
+
+#endif
