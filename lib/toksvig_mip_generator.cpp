@@ -17,7 +17,7 @@
 
 namespace glint {
 
-static_assert(sizeof(gpu::ToksvigMipConstants) == 36, "ToksvigMipConstants must match its GLSL layout");
+static_assert(sizeof(gpu::ToksvigMipConstants) == 48, "ToksvigMipConstants must match its GLSL layout");
 
 namespace {
 
@@ -245,6 +245,9 @@ Status validate(const detail::ContextState& context, const ToksvigMipGeneratorDe
       desc.roughnessUnit != RoughnessUnit::alpha)
     return invalid(d + ".roughnessUnit = " + std::to_string(uint32_t(desc.roughnessUnit)) + ": not a RoughnessUnit");
 
+  if (desc.singlePassBlockSide != 0 && desc.singlePassBlockSide != 4 && desc.singlePassBlockSide != 8 &&
+      desc.singlePassBlockSide != 16)
+    return invalid(d + ".singlePassBlockSide = " + std::to_string(desc.singlePassBlockSide) + ": 0, 4, 8 or 16");
   if (desc.path != MipPath::singlePass && desc.path != MipPath::perLevel)
     return invalid(d + ".path = " + std::to_string(uint32_t(desc.path)) + ": not a MipPath");
   const uint32_t storageImages = desc.path == MipPath::singlePass ? 3 * gpu::kToksvigMipMaxLevels : 5;
@@ -280,6 +283,7 @@ struct ToksvigMipGenerator::State {
   const detail::ContextState* context = nullptr;
   ToksvigMipGeneratorDesc desc;
   uint32_t levels = 0;
+  uint32_t blockSide = 4;  // single pass: base texels an invocation reduces alone, a side
   gpu::ToksvigMipConstants constants{};
   VkSampler sampler = VK_NULL_HANDLE;
 
@@ -498,11 +502,10 @@ std::vector<VkDescriptorSetLayoutBinding> bindingsFor(MipPath path) {
 
 struct Specialization {
   uint32_t decode;
-  VkBool32 flipGreen;
-  VkBool32 renormalize;
   uint32_t roughness;
-  VkBool32 roughnessIsPerceptual;
   VkBool32 writeFactor;
+  uint32_t blocks;  // single pass: 4 x 4 blocks an invocation reduces, a side
+  uint32_t side;    // single pass: invocations a side of the workgroup
 };
 
 }  // namespace
@@ -511,20 +514,18 @@ Status ToksvigMipGenerator::State::createPipeline() {
   const std::vector<VkDescriptorSetLayoutBinding> bindings = bindingsFor(desc.path);
   Specialization specialization{};
   specialization.decode = decodeMode(desc.decoding.encoding);
-  specialization.flipGreen = desc.decoding.green == GreenConvention::directX;
-  specialization.renormalize = desc.decoding.renormalize;
   specialization.roughness = desc.roughness == RoughnessSource::none       ? gpu::kToksvigRoughnessNone
                              : desc.roughness == RoughnessSource::constant ? gpu::kToksvigRoughnessConstant
                                                                            : gpu::kToksvigRoughnessMap;
-  specialization.roughnessIsPerceptual = desc.roughnessUnit == RoughnessUnit::perceptual;
   specialization.writeFactor = desc.exponent > 0.0f;
+  specialization.blocks = blockSide / 4;
+  specialization.side = gpu::kToksvigMipTileSize / blockSide;
   const VkSpecializationMapEntry entries[] = {
       {0, offsetof(Specialization, decode), sizeof(uint32_t)},
-      {1, offsetof(Specialization, flipGreen), sizeof(VkBool32)},
-      {2, offsetof(Specialization, renormalize), sizeof(VkBool32)},
-      {3, offsetof(Specialization, roughness), sizeof(uint32_t)},
-      {4, offsetof(Specialization, roughnessIsPerceptual), sizeof(VkBool32)},
-      {5, offsetof(Specialization, writeFactor), sizeof(VkBool32)},
+      {1, offsetof(Specialization, roughness), sizeof(uint32_t)},
+      {2, offsetof(Specialization, writeFactor), sizeof(VkBool32)},
+      {3, offsetof(Specialization, blocks), sizeof(uint32_t)},
+      {4, offsetof(Specialization, side), sizeof(uint32_t)},
   };
   detail::ComputePipelineDesc pipelineDesc;
   pipelineDesc.name = desc.path == MipPath::singlePass ? "Toksvig mips (single pass)" : "Toksvig mips (per level)";
@@ -532,7 +533,7 @@ Status ToksvigMipGenerator::State::createPipeline() {
                                                         : std::span<const uint32_t>(spirv::toksvig_mips_per_level_comp);
   pipelineDesc.bindings = bindings;
   pipelineDesc.pushConstantSize = sizeof(gpu::ToksvigMipConstants);
-  pipelineDesc.specializationEntries = entries;
+  pipelineDesc.specializationEntries = desc.path == MipPath::singlePass ? std::span(entries) : std::span(entries).first(3);
   pipelineDesc.specializationData = &specialization;
   pipelineDesc.specializationSize = sizeof specialization;
   Result<detail::ComputePipeline> created = detail::createComputePipeline(*context, pipelineDesc);
@@ -583,6 +584,8 @@ Status ToksvigMipGenerator::State::writeDescriptors() {
 
 Status ToksvigMipGenerator::State::create() {
   levels = reference::mipLevelCount(desc.width, desc.height);
+  blockSide = desc.singlePassBlockSide != 0 ? desc.singlePassBlockSide
+              : context->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 4;
   constants.width = desc.width;
   constants.height = desc.height;
   constants.levelCount = levels;
@@ -591,6 +594,9 @@ Status ToksvigMipGenerator::State::create() {
   constants.roughnessChannel = desc.roughness == RoughnessSource::engineImage ? desc.roughnessChannel : 0;
   constants.exponent = desc.exponent;
   constants.baseAlpha = desc.baseAlpha;
+  constants.greenSign = desc.decoding.green == GreenConvention::directX ? -1.0f : 1.0f;
+  constants.renormalize = desc.decoding.renormalize ? 1 : 0;
+  constants.roughnessIsPerceptual = desc.roughnessUnit == RoughnessUnit::perceptual ? 1 : 0;
   if (Status s = createOutputs(); !s) return s;
   if (Status s = createPipeline(); !s) return s;
   return writeDescriptors();

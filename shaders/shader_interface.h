@@ -32,7 +32,7 @@ GLINT_CONST uint kToksvigMipTileSize = 64;
 GLINT_CONST uint kToksvigDecodeUnormXyz = 0;  // x, y, z = 2t - 1 (t already c / (2^bits - 1) from the sampler)
 GLINT_CONST uint kToksvigDecodeUnormXy = 1;   // x, y = 2t - 1, z reconstructed
 GLINT_CONST uint kToksvigDecodeFloatXyz = 2;  // x, y, z as stored
-// Where the base GGX alpha comes from (specialization constant 3).
+// Where the base GGX alpha comes from (specialization constant 1).
 GLINT_CONST uint kToksvigRoughnessNone = 0;
 GLINT_CONST uint kToksvigRoughnessConstant = 1;
 GLINT_CONST uint kToksvigRoughnessMap = 2;
@@ -46,6 +46,9 @@ struct ToksvigMipConstants {
   uint roughnessChannel;
   float exponent;   // Blinn-Phong s of the factor chain
   float baseAlpha;  // constant base GGX alpha
+  float greenSign;  // -1 for DirectX-convention maps
+  uint renormalize;
+  uint roughnessIsPerceptual;
 };
 
 #ifdef __cplusplus

@@ -8,12 +8,12 @@
 #include "glint/toksvig.glsl"
 #include "shader_interface.h"
 
+// Specialization constants pick what changes the shader's shape (what is read and written); choices
+// that only change a value (the green sign, renormalization, the roughness unit) are push constants,
+// so that they do not multiply the pipelines a device compiles.
 layout(constant_id = 0) const uint kDecode = kToksvigDecodeUnormXyz;
-layout(constant_id = 1) const bool kFlipGreen = false;
-layout(constant_id = 2) const bool kRenormalize = true;
-layout(constant_id = 3) const uint kRoughness = kToksvigRoughnessNone;
-layout(constant_id = 4) const bool kRoughnessIsPerceptual = true;
-layout(constant_id = 5) const bool kWriteFactor = false;
+layout(constant_id = 1) const uint kRoughness = kToksvigRoughnessNone;
+layout(constant_id = 2) const bool kWriteFactor = false;
 
 // Read with texelFetch: the sampler is never used to filter. UNORM formats arrive as c / (2^bits - 1).
 layout(binding = 0) uniform sampler2D sourceMap;
@@ -45,13 +45,16 @@ vec4 decodeBase(ivec2 p) {
   } else {
     n = texel.xyz * 2.0 - 1.0;
   }
-  if (kFlipGreen) n.y = -n.y;
-  if (any(isnan(n)) || any(isinf(n))) {
+  n.y *= pc.greenSign;
+  if (kDecode != kToksvigDecodeFloatXyz) {
+    // UNORM codes give finite components, none exactly 0 (2c/(2^b - 1) - 1 never is), so |n| > 0.
+    if (pc.renormalize != 0u) n *= inversesqrt(dot(n, n));
+  } else if (any(isnan(n)) || any(isinf(n))) {
     n = vec3(0.0);
   } else {
     // Scaled by the largest component first, so a finite but huge float normal cannot overflow.
     float largest = max(max(abs(n.x), abs(n.y)), abs(n.z));
-    if (largest > 0.0 && kRenormalize) {
+    if (largest > 0.0 && pc.renormalize != 0u) {
       vec3 scaled = n / largest;
       n = scaled / length(scaled);
     }
@@ -60,7 +63,7 @@ vec4 decodeBase(ivec2 p) {
   if (kRoughness == kToksvigRoughnessMap) {
     float roughness = texelFetch(roughnessMap, p, 0)[pc.roughnessChannel];
     roughness = isnan(roughness) || isinf(roughness) ? 1.0 : clamp(roughness, 0.0, 1.0);
-    float alpha = kRoughnessIsPerceptual ? roughness * roughness : roughness;
+    float alpha = pc.roughnessIsPerceptual != 0u ? roughness * roughness : roughness;
     alphaSquared = alpha * alpha;
   }
   return vec4(n, alphaSquared);

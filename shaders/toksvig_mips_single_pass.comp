@@ -15,8 +15,6 @@
 // The last workgroup to finish (an atomic counter, reset to 0 by the host before the dispatch) then
 // merges the edge texels and builds levels 7 and up from the level-6 sums. Every level is the plain
 // average of the base texels it covers, like the reference and the per-level path.
-layout(local_size_x = kToksvigMipGroupSize, local_size_y = kToksvigMipGroupSize) in;
-
 layout(binding = 2, rgba16f) uniform writeonly image2D normalMips[kToksvigMipMaxLevels];
 layout(binding = 3, rg16f) uniform writeonly image2D factorMips[kToksvigMipMaxLevels];
 layout(binding = 4, r16f) uniform writeonly image2D alphaMips[kToksvigMipMaxLevels];
@@ -30,10 +28,28 @@ layout(binding = 5, std430) coherent buffer Scratch {
   vec4 sums[];
 } scratch;
 
-shared vec4 sums2[16][16];
-shared vec4 sums3[8][8];
-shared vec4 sums4[4][4];
-shared vec4 sums5[2][2];
+// Each invocation reduces kBlocks x kBlocks blocks of 4 x 4 base texels on its own; the workgroup is
+// 64 / (4 kBlocks) invocations a side. 1 suits GPUs (256 invocations, 16 per tile texel of level 2);
+// 4 suits CPU devices such as lavapipe, where every workgroup barrier switches between all the
+// workgroup's subgroups and so costs in proportion to the invocations (16 here, 3 barriers).
+layout(constant_id = 3) const uint kBlocks = 1u;
+layout(constant_id = 4) const uint kSide = 16u;  // 64 / (4 kBlocks), the workgroup size
+layout(local_size_x_id = 4, local_size_y_id = 4) in;
+
+// The tile's sums of levels 2..5 (those above the invocations' own), rows of 16, 8, 4 and 2.
+shared vec4 sums2[256];
+shared vec4 sums3[64];
+shared vec4 sums4[16];
+shared vec4 sums5[4];
+
+// One step of the tile's reduction: level `level` (width x width texels of the tile) from the level below.
+#define GLINT_REDUCE(below, to, width, level)                                                        \
+  if (t.x < width && t.y < width) {                                                                  \
+    uint first = 4u * width * t.y + 2u * t.x;                                                        \
+    vec4 sum = below[first] + below[first + 1u] + below[first + 2u * width] + below[first + 2u * width + 1u]; \
+    emit(level, tile * width + t, sum);                                                              \
+    to[t.y * width + t.x] = sum;                                                                     \
+  }
 shared bool isLastGroup;
 
 uint virtualSize(uint size, uint level) { return (size + (1u << level) - 1u) >> level; }
@@ -95,115 +111,134 @@ void emit(uint level, uvec2 v, vec4 sum) {
   }
 }
 
-// The last workgroup: the merged edge texels of levels 1..6, then levels 7.. from the tiles' sums.
+// The last workgroup: the merged edge texels of levels 1..6, and levels 7.. from the tiles' sums. One
+// store for every level (storeLevel expands to a switch over the levels: one call site keeps the shader
+// small, and its compilation quick).
 void finishChain() {
-  const uint invocations = kToksvigMipGroupSize * kToksvigMipGroupSize;
+  const uint invocations = kSide * kSide;
   uint self = gl_LocalInvocationIndex;
-  uint tileTop = min(kToksvigMipTileLevels, pc.levelCount - 1u);
-  for (uint level = 1u; level <= tileTop; ++level) {
+  for (uint level = 1u; level < pc.levelCount; ++level) {
     uvec2 grid = virtualSize2(level);
     uvec2 size = mipSize2(level);
+    bool upper = level > kToksvigMipTileLevels;
+    uint to = upper ? upperOffset(level) : 0u;
+    if (upper) {
+      uvec2 below = virtualSize2(level - 1u);
+      uint from = level == kToksvigMipTileLevels + 1u ? 0u : upperOffset(level - 1u);
+      for (uint i = self; i < grid.x * grid.y; i += invocations) {
+        uvec2 v = uvec2(i % grid.x, i / grid.x);
+        vec4 sum = vec4(0.0);
+        for (uint dy = 0u; dy < 2u; ++dy)
+          for (uint dx = 0u; dx < 2u; ++dx) {
+            uvec2 c = 2u * v + uvec2(dx, dy);
+            if (c.x < below.x && c.y < below.y) sum += scratch.sums[from + c.y * below.x + c.x];
+          }
+        scratch.sums[to + i] = sum;
+      }
+      memoryBarrierBuffer();
+      barrier();
+    }
+    // What this group writes of the level: all of an upper level; of a tile level, the last column and
+    // then the last row, where they take a virtual texel from beyond a tile.
     bool mergeX = grid.x > size.x;
     bool mergeY = grid.y > size.y;
-    if (mergeX) {
-      uint x = size.x - 1u;
-      for (uint y = self; y < size.y; y += invocations) {
-        vec4 sum = scratch.sums[edgeColumn(level, 0u, y)] + scratch.sums[edgeColumn(level, 1u, y)];
-        if (mergeY && y + 1u == size.y)
-          sum += scratch.sums[edgeColumn(level, 0u, y + 1u)] + scratch.sums[edgeColumn(level, 1u, y + 1u)];
-        storeLevel(level, uvec2(x, y), sum / footprintArea(level, uvec2(x, y)));
-      }
-    }
-    if (mergeY) {
-      uint y = size.y - 1u;
-      uint columns = mergeX ? size.x - 1u : size.x;
-      for (uint x = self; x < columns; x += invocations) {
-        vec4 sum = scratch.sums[edgeRow(level, x, 0u)] + scratch.sums[edgeRow(level, x, 1u)];
-        storeLevel(level, uvec2(x, y), sum / footprintArea(level, uvec2(x, y)));
-      }
-    }
-  }
-
-  for (uint level = kToksvigMipTileLevels + 1u; level < pc.levelCount; ++level) {
-    uvec2 grid = virtualSize2(level);
-    uvec2 below = virtualSize2(level - 1u);
-    uint from = level == kToksvigMipTileLevels + 1u ? 0u : upperOffset(level - 1u);
-    uint to = upperOffset(level);
-    for (uint i = self; i < grid.x * grid.y; i += invocations) {
-      uvec2 v = uvec2(i % grid.x, i / grid.x);
+    uint columnTexels = !upper && mergeX ? size.y : 0u;
+    uint rowTexels = !upper && mergeY ? (mergeX ? size.x - 1u : size.x) : 0u;
+    uint texels = upper ? size.x * size.y : columnTexels + rowTexels;
+    for (uint i = self; i < texels; i += invocations) {
+      uvec2 p;
       vec4 sum = vec4(0.0);
-      for (uint dy = 0u; dy < 2u; ++dy)
-        for (uint dx = 0u; dx < 2u; ++dx) {
-          uvec2 c = 2u * v + uvec2(dx, dy);
-          if (c.x < below.x && c.y < below.y) sum += scratch.sums[from + c.y * below.x + c.x];
-        }
-      scratch.sums[to + i] = sum;
-    }
-    memoryBarrierBuffer();
-    barrier();
-    uvec2 size = mipSize2(level);
-    for (uint i = self; i < size.x * size.y; i += invocations) {
-      uvec2 p = uvec2(i % size.x, i / size.x);
-      // The virtual texels this real texel takes: itself, and the one after it on a last column or row
-      // whose virtual grid is one larger.
-      uvec2 last = uvec2(p.x + 1u == size.x ? grid.x - 1u : p.x, p.y + 1u == size.y ? grid.y - 1u : p.y);
-      vec4 sum = vec4(0.0);
-      for (uint y = p.y; y <= last.y; ++y)
-        for (uint x = p.x; x <= last.x; ++x) sum += scratch.sums[to + y * grid.x + x];
+      if (upper) {
+        p = uvec2(i % size.x, i / size.x);
+        // Itself, and the virtual texel after it on a last column or row whose virtual grid is larger.
+        uvec2 last = uvec2(p.x + 1u == size.x ? grid.x - 1u : p.x, p.y + 1u == size.y ? grid.y - 1u : p.y);
+        for (uint y = p.y; y <= last.y; ++y)
+          for (uint x = p.x; x <= last.x; ++x) sum += scratch.sums[to + y * grid.x + x];
+      } else if (i < columnTexels) {
+        p = uvec2(size.x - 1u, i);
+        uint rows = mergeY && i + 1u == size.y ? 2u : 1u;
+        for (uint k = 0u; k < rows; ++k)
+          sum += scratch.sums[edgeColumn(level, 0u, p.y + k)] + scratch.sums[edgeColumn(level, 1u, p.y + k)];
+      } else {
+        p = uvec2(i - columnTexels, size.y - 1u);
+        sum = scratch.sums[edgeRow(level, p.x, 0u)] + scratch.sums[edgeRow(level, p.x, 1u)];
+      }
       storeLevel(level, p, sum / footprintArea(level, p));
     }
   }
 }
 
+// Whether the workgroup's tile lies wholly inside the image: then no texel needs the bounds test.
+bool interiorTile;
+
+// Decodes base texel p (zero outside the image) and writes it as level 0.
+vec4 baseTexel(uvec2 p) {
+  if (!interiorTile && (p.x >= pc.width || p.y >= pc.height)) return vec4(0.0);
+  vec4 n = decodeBase(ivec2(p));
+  storeLevel(0u, p, n);
+  return n;
+}
+
+// The sum of the 2 x 2 base texels at q (a level-1 virtual texel).
+vec4 baseQuad(uvec2 q) {
+  return baseTexel(q) + baseTexel(q + uvec2(1u, 0u)) + baseTexel(q + uvec2(0u, 1u)) + baseTexel(q + uvec2(1u, 1u));
+}
+
+// The 4 x 4 base texels at `at`: level 0, the four level-1 texels they make, and their sum.
+vec4 baseBlock(uvec2 at) {
+  vec4 sum = vec4(0.0);
+  for (uint q = 0u; q < 4u; ++q) {
+    uvec2 corner = at + 2u * uvec2(q & 1u, q >> 1u);
+    vec4 quad = baseQuad(corner);
+    emit(1u, corner / 2u, quad);
+    sum += quad;
+  }
+  return sum;
+}
+
 void main() {
   uvec2 tile = gl_WorkGroupID.xy;
   uvec2 t = gl_LocalInvocationID.xy;
-  uvec2 origin = tile * kToksvigMipTileSize + t * 4u;
+  uvec2 origin = tile * kToksvigMipTileSize + t * (4u * kBlocks);
+  interiorTile = all(lessThanEqual((tile + 1u) * kToksvigMipTileSize, uvec2(pc.width, pc.height)));
 
-  // 4 x 4 base texels: level 0, and the four level-1 sums they make.
-  vec4 sums1[4] = vec4[4](vec4(0.0), vec4(0.0), vec4(0.0), vec4(0.0));
-  for (uint v = 0u; v < 4u; ++v) {
-    for (uint u = 0u; u < 4u; ++u) {
-      uvec2 p = origin + uvec2(u, v);
-      if (p.x < pc.width && p.y < pc.height) {
-        vec4 n = decodeBase(ivec2(p));
-        storeLevel(0u, p, n);
-        sums1[(v >> 1u) * 2u + (u >> 1u)] += n;
-      }
+  // The invocation's kBlocks x kBlocks blocks of 4 x 4 base texels, in Morton order so that every four
+  // consecutive blocks make one level-3 texel. Sums accumulate in plain variables.
+  vec4 sum3 = vec4(0.0), top = vec4(0.0);
+  for (uint j = 0u; j < kBlocks * kBlocks; ++j) {
+    uvec2 b = uvec2((j & 1u) | ((j >> 1u) & 2u), ((j >> 1u) & 1u) | ((j >> 2u) & 2u));
+    vec4 sum2 = baseBlock(origin + 4u * b);
+    emit(2u, origin / 4u + b, sum2);
+    sum3 += sum2;
+    if (kBlocks == 1u) {
+      top = sum3;
+    } else if ((j & 3u) == 3u) {
+      emit(3u, origin / 8u + b / 2u, sum3);
+      top += sum3;
+      sum3 = vec4(0.0);
     }
   }
-  vec4 sum2 = vec4(0.0);
-  for (uint k = 0u; k < 4u; ++k) {
-    emit(1u, origin / 2u + uvec2(k & 1u, k >> 1u), sums1[k]);
-    sum2 += sums1[k];
-  }
-  emit(2u, origin / 4u, sum2);
-  sums2[t.y][t.x] = sum2;
-  barrier();
+  // The invocation's own texel is at level 2 (1 block), 3 (2 x 2) or 4 (4 x 4 blocks).
+  if (kBlocks == 4u) emit(4u, origin / 16u, top);
 
-  if (t.x < 8u && t.y < 8u) {
-    vec4 sum = sums2[2u * t.y][2u * t.x] + sums2[2u * t.y][2u * t.x + 1u] + sums2[2u * t.y + 1u][2u * t.x] +
-               sums2[2u * t.y + 1u][2u * t.x + 1u];
-    emit(3u, tile * 8u + t, sum);
-    sums3[t.y][t.x] = sum;
-  }
+  // The rest of the tile, up to level 6, through shared memory: each step halves the side. Written out
+  // step by step (not looped) so that every level is a constant where it is stored.
+  if (kBlocks == 1u) sums2[t.y * 16u + t.x] = top;
+  else if (kBlocks == 2u) sums3[t.y * 8u + t.x] = top;
+  else sums4[t.y * 4u + t.x] = top;
   barrier();
-  if (t.x < 4u && t.y < 4u) {
-    vec4 sum = sums3[2u * t.y][2u * t.x] + sums3[2u * t.y][2u * t.x + 1u] + sums3[2u * t.y + 1u][2u * t.x] +
-               sums3[2u * t.y + 1u][2u * t.x + 1u];
-    emit(4u, tile * 4u + t, sum);
-    sums4[t.y][t.x] = sum;
+  if (kBlocks == 1u) {
+    GLINT_REDUCE(sums2, sums3, 8u, 3u)
+    barrier();
   }
-  barrier();
-  if (t.x < 2u && t.y < 2u) {
-    vec4 sum = sums4[2u * t.y][2u * t.x] + sums4[2u * t.y][2u * t.x + 1u] + sums4[2u * t.y + 1u][2u * t.x] +
-               sums4[2u * t.y + 1u][2u * t.x + 1u];
-    emit(5u, tile * 2u + t, sum);
-    sums5[t.y][t.x] = sum;
+  if (kBlocks <= 2u) {
+    GLINT_REDUCE(sums3, sums4, 4u, 4u)
+    barrier();
   }
+  GLINT_REDUCE(sums4, sums5, 2u, 5u)
   barrier();
   if (t.x == 0u && t.y == 0u) {
-    vec4 sum = sums5[0][0] + sums5[0][1] + sums5[1][0] + sums5[1][1];
+    vec4 sum = sums5[0] + sums5[1] + sums5[2] + sums5[3];
     emit(6u, tile, sum);
     scratch.sums[tile.y * pc.tilesX + tile.x] = sum;
   }

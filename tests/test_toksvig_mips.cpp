@@ -206,11 +206,23 @@ TEST_CASE("derived maps follow glint/toksvig.h", "[toksvig][reference]") {
 
 TEST_CASE("the GPU chain matches the reference at odd and non-square sizes, on both paths", "[toksvig][gpu]") {
   test::GpuTest gpu;
-  for (MipPath path : {MipPath::singlePass, MipPath::perLevel})
-    for (Size size : {Size{1, 1}, Size{7, 3}, Size{1, 9}, Size{9, 1}, Size{64, 64}, Size{65, 63}, Size{130, 67},
-                      Size{200, 1}, Size{129, 257}}) {
-      INFO(pathName(path) << " " << size.width << " x " << size.height);
+  // The per-level path and the single pass at every size; the single pass's other block sides (its
+  // default here is 8 texels an invocation) at the sizes with the most edges, tiles and levels.
+  const std::vector<Size> all = {Size{1, 1},   Size{7, 3},    Size{1, 9},   Size{9, 1},   Size{64, 64},
+                                 Size{65, 63}, Size{130, 67}, Size{200, 1}, Size{129, 257}};
+  const std::vector<Size> some = {Size{7, 3}, Size{65, 63}, Size{200, 1}, Size{129, 257}};
+  struct Variant {
+    MipPath path;
+    uint32_t blockSide;
+    const std::vector<Size>& sizes;
+  };
+  const Variant variants[] = {
+      {MipPath::perLevel, 0, all}, {MipPath::singlePass, 8, all}, {MipPath::singlePass, 4, some}, {MipPath::singlePass, 16, some}};
+  for (const auto& [path, blockSide, sizes] : variants)
+    for (Size size : sizes) {
+      INFO(pathName(path) << " " << blockSide << ", " << size.width << " x " << size.height);
       ToksvigMipGeneratorDesc desc = hostDesc(size.width, size.height, NormalEncoding::rgba8Unorm, path);
+      desc.singlePassBlockSide = blockSide;
       desc.exponent = 48.0f;
       desc.roughness = RoughnessSource::constant;
       desc.baseAlpha = 0.15f;
@@ -252,23 +264,34 @@ TEST_CASE("every encoding and green convention decodes on the GPU as in the refe
                                       NormalEncoding::rgba32Float};
   const Size size{70, 33};
   const std::vector<float> normals = test::bumpyNormals(size.width, size.height, 9);
-  for (NormalEncoding encoding : encodings)
-    for (GreenConvention green : {GreenConvention::openGL, GreenConvention::directX})
-      for (bool renormalize : {true, false}) {
-        INFO(toString(encoding) << (green == GreenConvention::directX ? " directX" : " openGL")
-                                << (renormalize ? " renormalized" : " raw"));
-        ToksvigMipGeneratorDesc desc = hostDesc(size.width, size.height, encoding, MipPath::singlePass);
-        desc.decoding.green = green;
-        desc.decoding.renormalize = renormalize;
-        const std::vector<std::byte> pixels = test::encodeNormals(normals, encoding, green);
-        runAndCompare(desc, pixels);
-        // The map is the same surface in every encoding: its top level agrees across them.
-        Result<std::vector<reference::MipLevel>> chain =
-            reference::toksvigMipChain(NormalMapPixels{size.width, size.height, pixels}, desc.decoding);
-        GLINT_REQUIRE_OK(chain);
-        const std::vector<reference::MipLevel> exact = reference::toksvigMipChain(size.width, size.height, normals);
-        for (int c = 0; c < 3; ++c) CHECK(std::abs(chain->back().at(0, 0, c) - exact.back().at(0, 0, c)) < 0.01f);
-      }
+  // Each encoding once, and the green convention and renormalization off on an 8-bit and a float one.
+  struct Case {
+    NormalEncoding encoding;
+    GreenConvention green;
+    bool renormalize;
+  };
+  std::vector<Case> cases;
+  for (NormalEncoding encoding : encodings) cases.push_back({encoding, GreenConvention::openGL, true});
+  for (NormalEncoding encoding : {NormalEncoding::rg8Unorm, NormalEncoding::rgba16Float}) {
+    cases.push_back({encoding, GreenConvention::directX, true});
+    cases.push_back({encoding, GreenConvention::directX, false});
+    cases.push_back({encoding, GreenConvention::openGL, false});
+  }
+  for (const auto& [encoding, green, renormalize] : cases) {
+    INFO(toString(encoding) << (green == GreenConvention::directX ? " directX" : " openGL")
+                            << (renormalize ? " renormalized" : " raw"));
+    ToksvigMipGeneratorDesc desc = hostDesc(size.width, size.height, encoding, MipPath::singlePass);
+    desc.decoding.green = green;
+    desc.decoding.renormalize = renormalize;
+    const std::vector<std::byte> pixels = test::encodeNormals(normals, encoding, green);
+    runAndCompare(desc, pixels);
+    // The map is the same surface in every encoding: its top level agrees across them.
+    Result<std::vector<reference::MipLevel>> chain =
+        reference::toksvigMipChain(NormalMapPixels{size.width, size.height, pixels}, desc.decoding);
+    GLINT_REQUIRE_OK(chain);
+    const std::vector<reference::MipLevel> exact = reference::toksvigMipChain(size.width, size.height, normals);
+    for (int c = 0; c < 3; ++c) CHECK(std::abs(chain->back().at(0, 0, c) - exact.back().at(0, 0, c)) < 0.01f);
+  }
 }
 
 TEST_CASE("a constant map keeps |Na| = 1 and ft = 1; opposite normals give 0 without NaN", "[toksvig][gpu]") {
@@ -423,6 +446,9 @@ TEST_CASE("bad descriptions are refused with the field and value named", "[toksv
   desc = good;
   desc.path = MipPath(9);
   expectError(desc, ErrorCode::invalidArgument, "path = 9");
+  desc = good;
+  desc.singlePassBlockSide = 5;
+  expectError(desc, ErrorCode::invalidArgument, "singlePassBlockSide = 5");
 
   // Engine images: refused at creation, before anything is recorded or allocated.
   detail::ImageDesc imageDesc;

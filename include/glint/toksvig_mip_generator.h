@@ -96,6 +96,12 @@ struct ToksvigMipGeneratorDesc {
   RoughnessUnit roughnessUnit = RoughnessUnit::perceptual;  // of host and engine roughness maps
 
   MipPath path = MipPath::singlePass;
+  // MipPath::singlePass: the side of the block of base texels one invocation reduces on its own before
+  // the workgroup shares sums: 4 (256 invocations a workgroup, what GPUs want), 8 (64) or 16 (16). On
+  // CPU devices such as lavapipe every workgroup barrier costs in proportion to the invocations, and 8
+  // measured fastest there. 0: 8 on a VK_PHYSICAL_DEVICE_TYPE_CPU device, else 4. The result does not
+  // depend on it.
+  uint32_t singlePassBlockSide = 0;
 };
 
 struct ToksvigMipRecordDesc {
