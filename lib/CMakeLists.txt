@@ -11,6 +11,7 @@ add_library(glint STATIC
   vulkan_functions.cpp
   wave_sim.cpp
 )
+target_sources(glint PRIVATE normal_map.cpp reference/toksvig_mips.cpp toksvig_mip_generator.cpp)
 add_library(glint::glint ALIAS glint)
 set_target_properties(glint PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME glint)
 target_compile_features(glint PUBLIC cxx_std_20)

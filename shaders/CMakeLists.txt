@@ -19,4 +19,6 @@ glint_embed_shaders(
     specular_lut_bake_r16f.comp
     specular_lut_bake_r32f.comp
     toksvig_functions_test.comp
+    toksvig_mips_per_level.comp
+    toksvig_mips_single_pass.comp
 )

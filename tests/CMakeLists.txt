@@ -19,6 +19,8 @@ add_executable(glint-tests
   test_wave_sim.cpp
   test_wave_sim_errors.cpp
   wave_test_support.cpp
+  test_toksvig_mips.cpp
+  toksvig_test_support.cpp
   ${GLINT_VOLK_SOURCE_DIR}/volk.c
 )
 target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})

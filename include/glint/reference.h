@@ -3,4 +3,5 @@
 #pragma once
 
 #include <glint/reference/specular_lut.h>
+#include <glint/reference/toksvig_mips.h>
 #include <glint/reference/wave.h>
