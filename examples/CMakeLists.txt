@@ -17,6 +17,7 @@ glint_embed_shaders(
     water/shaders/caustics.vert water/shaders/caustics.frag
     water/shaders/water.vert water/shaders/water.frag
     water/shaders/boat.vert water/shaders/boat.frag
+    water/shaders/water_normals.frag
 )
 add_library(pond STATIC
   water/frame_timer.cpp

@@ -14,6 +14,8 @@
 #include <optional>
 #include <vector>
 
+#include <unistd.h>
+
 #include "water/frame_timer.h"
 #include "water/pond_renderer.h"
 #include "water/pond_simulation.h"
@@ -42,7 +44,7 @@ struct Slot {
 
 int main(int argc, char** argv) {
   CLI::App app{"glint-water: renders the glint pond headless and writes PNG frames."};
-  uint32_t width = 1280, height = 720, frames = 240, every = 60, grid = 128;
+  uint32_t width = 1280, height = 720, frames = 120, every = 40, grid = 128;
   std::string out = "water-frames", device;
   bool validation = false, noBoat = false, noRain = false;
   app.add_option("--width", width, "image width")->check(CLI::Range(16u, 8192u));
@@ -186,13 +188,19 @@ int main(int argc, char** argv) {
       submit.commandBufferInfoCount = 1;
       submit.pCommandBufferInfos = &commandInfo;
       check(vkQueueSubmit2(gpu.queue(), 1, &submit, slot.fence), "vkQueueSubmit2");
-      std::printf("\rframe %u/%u", frame + 1, frames);
-      if (!simulationMs.empty())
-        std::printf("  (GPU: simulation %.3f ms, publish %.3f ms, draw %.1f ms)", simulationMs.back(), publishMs.back(),
-                    drawMs.back());
-      std::fflush(stdout);
+      // Progress: a line that rewrites itself on a terminal, a line per tenth of the run in a log.
+      const bool terminal = isatty(STDOUT_FILENO) != 0;
+      if (terminal || (frame + 1) % std::max(frames / 10, 1u) == 0 || frame + 1 == frames) {
+        std::printf("%sframe %u/%u", terminal ? "\r" : "", frame + 1, frames);
+        if (!simulationMs.empty())
+          std::printf("  (GPU: simulation %.3f ms, publish %.3f ms, draw %.1f ms)", simulationMs.back(),
+                      publishMs.back(), drawMs.back());
+        std::printf(terminal ? "   " : "\n");
+        std::fflush(stdout);
+      }
     }
     check(vkDeviceWaitIdle(vkDevice), "vkDeviceWaitIdle");
+    if (isatty(STDOUT_FILENO)) std::printf("\n");
     for (uint32_t i = 0; i < kFramesInFlight; ++i) {
       const uint32_t index = (frames + i) % kFramesInFlight;  // oldest first
       if (const pond::StageTimes times = timer.collect(index); times.valid) {
@@ -202,7 +210,6 @@ int main(int argc, char** argv) {
       }
       writePending(slots[index]);
     }
-    std::printf("\n");
 
     const double sim = median(simulationMs), publish = median(publishMs), draw = median(drawMs);
     std::printf("GPU time per frame, median of %zu frames (timestamps):\n", simulationMs.size());

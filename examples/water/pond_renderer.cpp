@@ -11,6 +11,7 @@
 #include <glint_shaders/terrain_frag.spv.h>
 #include <glint_shaders/terrain_vert.spv.h>
 #include <glint_shaders/water_frag.spv.h>
+#include <glint_shaders/water_normals_frag.spv.h>
 #include <glint_shaders/water_vert.spv.h>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/packing.hpp>
@@ -25,6 +26,14 @@ namespace {
 
 constexpr VkFormat kDepthFormat = VK_FORMAT_D32_SFLOAT;
 constexpr VkFormat kLightFormat = VK_FORMAT_R16_SFLOAT;
+constexpr VkFormat kNormalFormat = VK_FORMAT_R16G16B16A16_SFLOAT;
+
+// The water normal map between frames: last read by the mip generator's compute sampling.
+constexpr glint::ImageState kNormalsRead{VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                         VK_ACCESS_2_SHADER_SAMPLED_READ_BIT};
+constexpr glint::ImageState kNormalsWritten{VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
+                                            VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                                            VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT};
 
 template <class T>
 std::span<const std::byte> bytesOf(const std::vector<T>& values) {
@@ -75,10 +84,26 @@ PondRenderer::PondRenderer(glint::HeadlessDevice& uploader, const PondRendererDe
   for (uint32_t i = 0; i < desc.framesInFlight; ++i)
     uniforms_.push_back(objects_.createBuffer(sizeof(gpu::PondUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT));
 
+  // The water's normal map, one texel per cell, and glint's Toksvig mip chain of it.
+  waterNormals_ = objects_.createImage(kNormalFormat, {desc.waterGridSize, desc.waterGridSize},
+                                       VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT);
+  glint::ToksvigMipGeneratorDesc mips;
+  mips.width = mips.height = desc.waterGridSize;
+  mips.decoding.encoding = glint::NormalEncoding::rgba16Float;
+  mips.source = glint::MipSource::engineImage;
+  mips.sourceImage = {waterNormals_.image, kNormalFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                      desc.waterGridSize, desc.waterGridSize, 0, 0};
+  glint::Result<glint::ToksvigMipGenerator> generator = glint::ToksvigMipGenerator::create(uploader.context(), mips);
+  if (!generator) throw std::runtime_error(generator.message());
+  normalMips_.emplace(std::move(generator).value());
+
   VkSamplerCreateInfo sampler{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   sampler.magFilter = sampler.minFilter = VK_FILTER_LINEAR;
   sampler.addressModeU = sampler.addressModeV = sampler.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   check(vkCreateSampler(device_, &sampler, nullptr, &linearClamp_), "vkCreateSampler");
+  sampler.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  sampler.maxLod = VK_LOD_CLAMP_NONE;
+  check(vkCreateSampler(device_, &sampler, nullptr, &trilinear_), "vkCreateSampler");
 
   const VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
   const VkDescriptorSetLayoutBinding bindings[] = {
@@ -86,9 +111,11 @@ PondRenderer::PondRenderer(glint::HeadlessDevice& uploader, const PondRendererDe
       {1, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, both, nullptr},
       {2, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, both, nullptr},
       {3, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, both, nullptr},
+      {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, both, nullptr},
   };
+  constexpr uint32_t kBindings = 5;
   VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
-  setInfo.bindingCount = 4;
+  setInfo.bindingCount = kBindings;
   setInfo.pBindings = bindings;
   check(vkCreateDescriptorSetLayout(device_, &setInfo, nullptr, &setLayout_), "vkCreateDescriptorSetLayout");
   VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
@@ -97,7 +124,7 @@ PondRenderer::PondRenderer(glint::HeadlessDevice& uploader, const PondRendererDe
   check(vkCreatePipelineLayout(device_, &layoutInfo, nullptr, &layout_), "vkCreatePipelineLayout");
 
   const VkDescriptorPoolSize sizes[] = {{VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, desc.framesInFlight},
-                                        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 3 * desc.framesInFlight}};
+                                        {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, (kBindings - 1) * desc.framesInFlight}};
   VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   poolInfo.maxSets = desc.framesInFlight;
   poolInfo.poolSizeCount = 2;
@@ -115,9 +142,10 @@ PondRenderer::PondRenderer(glint::HeadlessDevice& uploader, const PondRendererDe
         {desc.surfaceSampler, desc.surfaceView, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
         {linearClamp_, terrain_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
         {linearClamp_, caustics_.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
+        {trilinear_, normalMips_->normalMips().view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL},
     };
-    VkWriteDescriptorSet writes[4]{};
-    for (uint32_t b = 0; b < 4; ++b) {
+    VkWriteDescriptorSet writes[kBindings]{};
+    for (uint32_t b = 0; b < kBindings; ++b) {
       writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
       writes[b].dstSet = set;
       writes[b].dstBinding = b;
@@ -126,15 +154,17 @@ PondRenderer::PondRenderer(glint::HeadlessDevice& uploader, const PondRendererDe
       if (b == 0) writes[b].pBufferInfo = &uniform;
       else writes[b].pImageInfo = &images[b - 1];
     }
-    vkUpdateDescriptorSets(device_, 4, writes, 0, nullptr);
+    vkUpdateDescriptorSets(device_, kBindings, writes, 0, nullptr);
     sets_.push_back(set);
   }
   createPipelines();
 }
 
 PondRenderer::~PondRenderer() {
-  for (VkPipeline pipeline : {causticsPipeline_, sky_, terrainPipeline_, boat_, water_})
+  for (VkPipeline pipeline : {causticsPipeline_, sky_, terrainPipeline_, boat_, water_, normalsPipeline_})
     vkDestroyPipeline(device_, pipeline, nullptr);
+  normalMips_.reset();
+  vkDestroySampler(device_, trilinear_, nullptr);
   vkDestroyDescriptorPool(device_, pool_, nullptr);
   vkDestroyPipelineLayout(device_, layout_, nullptr);
   vkDestroyDescriptorSetLayout(device_, setLayout_, nullptr);
@@ -142,7 +172,7 @@ PondRenderer::~PondRenderer() {
   for (GpuBuffer& buffer : uniforms_) objects_.destroy(buffer);
   for (GpuBuffer* buffer : {&waterGrid_, &waterIndices_, &terrainGrid_, &terrainIndices_, &boatVertices_})
     objects_.destroy(*buffer);
-  for (GpuImage* image : {&terrain_, &caustics_, &depth_}) objects_.destroy(*image);
+  for (GpuImage* image : {&terrain_, &caustics_, &depth_, &waterNormals_}) objects_.destroy(*image);
 }
 
 VkPipeline PondRenderer::createPipeline(std::span<const uint32_t> vertex, std::span<const uint32_t> fragment,
@@ -228,6 +258,7 @@ void PondRenderer::createPipelines() {
       createPipeline(terrain_vert, terrain_frag, desc_.colorFormat, DepthUse::testAndWrite, false, 8, uv);
   boat_ = createPipeline(boat_vert, boat_frag, desc_.colorFormat, DepthUse::testAndWrite, false, 24, hull);
   water_ = createPipeline(water_vert, water_frag, desc_.colorFormat, DepthUse::testAndWrite, false, 8, uv);
+  normalsPipeline_ = createPipeline(sky_vert, water_normals_frag, kNormalFormat, DepthUse::none, false, 0, {});
 }
 
 glm::mat4 viewProjection(glm::vec3 cameraPosition, glm::vec3 cameraTarget, VkExtent2D extent, float verticalFovDegrees) {
@@ -251,13 +282,46 @@ void PondRenderer::record(VkCommandBuffer cmd, uint32_t slot, const PondFrame& f
   uniforms.cameraPosition = glm::vec4(frame.cameraPosition, frame.seconds);
   uniforms.sunDirection = glm::vec4(glm::normalize(glm::vec3(0.25f, 0.32f, -1.0f)), 2.2f);
   uniforms.water = glm::vec4(kHalfExtent, kWaterLevel, frame.specularExponent, 1.0f);
-  uniforms.caustics = glm::vec4(1.0f, 1.333f, kTerrainHalfExtent, 0);
+  uniforms.caustics = glm::vec4(1.0f, 1.333f, kTerrainHalfExtent, frame.toksvigHighlight ? 1.0f : 0.0f);
   std::memcpy(uniforms_[slot].mapped, &uniforms, sizeof(uniforms));
 
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &sets_[slot], 0, nullptr);
   const VkDeviceSize zero = 0;
 
-  // 1. Caustics: light on the floor, in floor space. The previous frame's fragment reads come first.
+  // 1. The water's normal map, then its Toksvig mip chain (glint records its own barriers; it hands the
+  //    chain over sampled by the vertex and fragment stages, and the normal map back as kNormalsRead).
+  imageBarrier(cmd, waterNormals_.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+               VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, normalsWritten_ ? kNormalsRead.stages : VK_PIPELINE_STAGE_2_NONE,
+               VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+  VkRenderingAttachmentInfo normals{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  normals.imageView = waterNormals_.view;
+  normals.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  normals.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  normals.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  VkRenderingInfo normalsPass{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  normalsPass.renderArea = {{0, 0}, {desc_.waterGridSize, desc_.waterGridSize}};
+  normalsPass.layerCount = 1;
+  normalsPass.colorAttachmentCount = 1;
+  normalsPass.pColorAttachments = &normals;
+  vkCmdBeginRendering(cmd, &normalsPass);
+  const VkViewport normalsViewport{0, 0, float(desc_.waterGridSize), float(desc_.waterGridSize), 0, 1};
+  const VkRect2D normalsScissor{{0, 0}, {desc_.waterGridSize, desc_.waterGridSize}};
+  vkCmdSetViewport(cmd, 0, 1, &normalsViewport);
+  vkCmdSetScissor(cmd, 0, 1, &normalsScissor);
+  vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, normalsPipeline_);
+  vkCmdDraw(cmd, 3, 1, 0, 0);
+  vkCmdEndRendering(cmd);
+  glint::ToksvigMipRecordDesc mips;
+  mips.sourceBefore = kNormalsWritten;
+  mips.sourceAfter = kNormalsRead;
+  mips.outputsAfter = glint::kSampledByVertexAndFragment;
+  if (glint::Status status = normalMips_->record(cmd, mips); !status) throw std::runtime_error(status.message());
+  normalsWritten_ = true;
+  // glint's record clobbered the bound descriptor set (compute and graphics share none, but keep it
+  // explicit): bind ours again for the graphics passes.
+  vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 1, &sets_[slot], 0, nullptr);
+
+  // 2. Caustics: light on the floor, in floor space. The previous frame's fragment reads come first.
   imageBarrier(cmd, caustics_.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
@@ -287,7 +351,7 @@ void PondRenderer::record(VkCommandBuffer cmd, uint32_t slot, const PondFrame& f
                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                VK_ACCESS_2_SHADER_SAMPLED_READ_BIT);
 
-  // 2. The scene.
+  // 3. The scene.
   imageBarrier(cmd, depth_.image, VK_IMAGE_ASPECT_DEPTH_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,

@@ -1,16 +1,19 @@
 // The pond demo's renderer: how an engine draws a WaveSim surface. Vulkan 1.3, dynamic rendering.
 //
-// Per frame: a caustics pass (the water grid's refracted sun rays projected onto the floor, additively
-// blended into a floor-space light texture), then one colour pass: sky, terrain, boat, and the water
+// Per frame: the water's normals into a normal map whose mip chain glint::ToksvigMipGenerator averages
+// (for the sun's highlight), a caustics pass (the water grid's refracted sun rays projected onto the
+// floor, additively blended into a floor-space light texture), then one colour pass: sky, terrain, boat, and the water
 // plane displaced in its vertex shader by the published surface texture (sampled at the vertex's uv),
 // shaded per pixel with Fresnel between the reflected sky and the refracted, caustic-lit floor.
 #pragma once
 
 #include <glint/headless.h>
+#include <glint/toksvig_mip_generator.h>
 
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "gpu_objects.h"
@@ -37,6 +40,7 @@ struct PondFrame {
   float seconds = 0.0f;
   BoatPose boat{};
   bool showBoat = true;
+  bool toksvigHighlight = true;  // the sun's highlight through the Toksvig-filtered normal mips
   float specularExponent = 220.0f;
 };
 
@@ -69,7 +73,9 @@ class PondRenderer {
   PondRendererDesc desc_;
   VkDevice device_;
   GpuObjects objects_;
-  GpuImage terrain_, caustics_, depth_;
+  GpuImage terrain_, caustics_, depth_, waterNormals_;
+  std::optional<glint::ToksvigMipGenerator> normalMips_;
+  VkSampler trilinear_ = VK_NULL_HANDLE;
   GpuBuffer waterGrid_, waterIndices_, terrainGrid_, terrainIndices_, boatVertices_;
   uint32_t waterIndexCount_ = 0, terrainIndexCount_ = 0, boatVertexCount_ = 0;
   std::vector<GpuBuffer> uniforms_;
@@ -79,7 +85,8 @@ class PondRenderer {
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   std::vector<VkDescriptorSet> sets_;
   VkPipeline causticsPipeline_ = VK_NULL_HANDLE, sky_ = VK_NULL_HANDLE, terrainPipeline_ = VK_NULL_HANDLE,
-             boat_ = VK_NULL_HANDLE, water_ = VK_NULL_HANDLE;
+             boat_ = VK_NULL_HANDLE, water_ = VK_NULL_HANDLE, normalsPipeline_ = VK_NULL_HANDLE;
+  bool normalsWritten_ = false;
 };
 
 }  // namespace pond

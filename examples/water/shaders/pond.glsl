@@ -10,6 +10,7 @@ layout(set = 0, binding = 0, std140) uniform Uniforms { PondUniforms u; };
 layout(set = 0, binding = 1) uniform sampler2D surfaceTexture;  // WaveSim's published surface
 layout(set = 0, binding = 2) uniform sampler2D terrainTexture;  // terrain: r = height, g = rock
 layout(set = 0, binding = 3) uniform sampler2D causticsTexture; // light on the floor relative to flat water
+layout(set = 0, binding = 4) uniform sampler2D normalMips;      // the water's normals, Toksvig-averaged mips
 
 const float kAirToWater = 1.0 / 1.333;
 

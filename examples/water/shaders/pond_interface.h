@@ -16,7 +16,8 @@ struct PondUniforms {
   vec4 cameraPosition;  // xyz; w = time in seconds
   vec4 sunDirection;    // xyz toward the sun (unit); w = sun intensity
   vec4 water;           // x = half extent of the square, y = water level, z = specular exponent, w = exposure
-  vec4 caustics;        // x = caustic strength, y = refraction index of water, z = terrain half extent
+  vec4 caustics;        // x = caustic strength, y = refraction index of water, z = terrain half extent,
+                        // w = 1: the highlight uses the Toksvig-filtered normal mips, 0: the base normal
 };
 
 #ifdef __cplusplus

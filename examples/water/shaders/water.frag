@@ -1,6 +1,7 @@
 #version 460
 #extension GL_GOOGLE_include_directive : require
 #include "pond.glsl"
+#include "glint/toksvig.glsl"
 // Per-pixel normals from the bilinearly filtered surface; Fresnel (Schlick, F0 = 0.02) between the
 // reflected sky and the refracted floor, absorbed and scattered by the water on the way; the sun's
 // highlight on top.
@@ -27,9 +28,20 @@ void main() {
   vec3 refraction = floorColor * absorbed + deepWater * (1.0 - absorbed);
 
   vec3 h = normalize(toEye + sunDirection());
-  // Normalized Blinn-Phong: (s + 8) / (8 pi) keeps the highlight's energy as s changes.
+  // Normalized Blinn-Phong: (s + 8) / (8 pi) keeps the highlight's energy as s changes. Far away a
+  // pixel covers many cells whose normals disagree; the mip chain's average Na (not renormalized)
+  // widens and dims the lobe by Toksvig's factor instead of letting single cells sparkle.
   float s = u.water.z;
-  float highlight = pow(max(dot(n, h), 0.0), s) * (s + 8.0) / (8.0 * 3.14159265);
+  float lobe;
+  if (u.caustics.w > 0.5) {
+    vec4 texel = texture(normalMips, surfaceUv);                // trilinear over the chain
+    vec3 na = vec3(texel.r, texel.b, texel.g);                  // tangent space back to world (y up)
+    float r = min(1.0 - texel.a, length(texel.rgb));            // shortening within and between texels
+    lobe = toksvigSpecular(dot(na, h), r, s);
+  } else {
+    lobe = pow(max(dot(n, h), 0.0), s);
+  }
+  float highlight = lobe * (s + 8.0) / (8.0 * 3.14159265);
   vec3 sun = vec3(1.0, 0.95, 0.85) * u.sunDirection.w;
   vec3 result = mix(refraction, reflection, fresnel) + sun * highlight * fresnel;
   color = vec4(toneMap(result), 1.0);
