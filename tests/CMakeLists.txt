@@ -16,6 +16,7 @@ add_executable(glint-tests
   test_wave_oracles.cpp
   test_wave_sim.cpp
   test_wave_sim_errors.cpp
+  test_wave_surface.cpp
   wave_test_support.cpp
   ${GLINT_VOLK_SOURCE_DIR}/volk.c
 )
