@@ -33,6 +33,7 @@ if(TARGET glint::io)
     main.cpp
     gpu.cpp
     test_io.cpp
+    test_wave_tool.cpp
   )
   target_link_libraries(glint-io-tests PRIVATE glint::glint glint::io Catch2::Catch2)
   target_include_directories(glint-io-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
@@ -40,6 +41,15 @@ if(TARGET glint::io)
                                                     GLINT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
   catch_discover_tests(glint-io-tests PROPERTIES ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" LABELS io)
+
+  # glint-wave run from outside: hidden cases of glint-io-tests drive the tool and check its output.
+  if(TARGET glint-wave)
+    foreach(check IN ITEMS reference errors)
+      add_test(NAME tools.wave.${check} COMMAND glint-io-tests "[wave-tool-${check}]")
+      set_tests_properties(tools.wave.${check} PROPERTIES LABELS tools
+        ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};GLINT_WAVE_TOOL=$<TARGET_FILE:glint-wave>")
+    endforeach()
+  endif()
 endif()
 
 # A consumer project links glint, once through the installed package and once with add_subdirectory.

@@ -9,7 +9,9 @@
 #include <cstring>
 #include <string>
 
+#include "context_state.h"
 #include "gpu.h"
+#include "resources.h"
 #include "wave_test_support.h"
 
 using namespace glint;
@@ -164,4 +166,61 @@ TEST_CASE("WaveSim matches the CPU reference with obstacles, drops, a moving bod
   periodic.damping = 1.0f;
   periodic.k = 0.5f;
   runScenario(periodic);
+}
+
+TEST_CASE("an obstacle mask copied from an engine image acts as one set from host data", "[wave]") {
+  test::GpuTest gpu;
+  const detail::ContextState& c = test::context().state();
+  WaveSimDesc desc;
+  desc.width = 33;
+  desc.height = 27;
+  desc.courantSquared = 0.35f;
+  desc.edges = WaveEdges::all(WaveBoundary::absorbing);
+  Result<WaveSim> created = WaveSim::create(test::context(), desc);
+  GLINT_REQUIRE_OK(created);
+  WaveSim& sim = created.value();
+  reference::WaveReference cpu(test::referenceParameters(sim, desc));
+
+  detail::ImageDesc imageDesc;
+  imageDesc.format = VK_FORMAT_R8_UNORM;
+  imageDesc.width = desc.width;
+  imageDesc.height = desc.height;
+  imageDesc.usage = VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+  imageDesc.name = "engine obstacle image";
+  Result<detail::GpuImage> image = detail::createImage(c, imageDesc);
+  GLINT_REQUIRE_OK(image);
+  ImageRegion region;
+  region.image = image->image;
+  region.format = VK_FORMAT_R8_UNORM;
+  region.width = desc.width;
+  region.height = desc.height;
+  WaveObstacleImage source;
+  source.image = image->image;
+  source.format = VK_FORMAT_R8_UNORM;
+  source.width = desc.width;
+  source.height = desc.height;
+  source.state = kTransferSource;
+
+  const std::vector<float> h = test::randomField(desc.width, desc.height, 17, 1.0f);
+  GLINT_REQUIRE_OK(sim.setState(h));
+  cpu.setState(h);
+  for (uint32_t variant = 0; variant < 2; ++variant) {
+    const std::vector<uint8_t> mask = obstacleMask(desc.width, desc.height, variant);
+    GLINT_REQUIRE_OK(test::device().writeImage(region, std::as_bytes(std::span(mask)), kTransferSource));
+    region.state = kTransferSource;
+    // The first copy comes before the first record, the second between two of them.
+    GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) {
+      GLINT_REQUIRE_OK(sim.recordObstacleCopy(cmd, source));
+      sim.recordSteps(cmd, 150);
+    }));
+    cpu.setObstacles(mask);
+    cpu.applyDisturbances();
+    cpu.step(150);
+  }
+  const test::HeightField field = test::readState(sim);
+  CHECK(test::maxAbsDifference(field.current, cpu.heights()) <= kTolerance);
+  for (size_t i = 0; i < field.current.size(); ++i)
+    if (cpu.obstacles()[i] != 0) REQUIRE(field.current[i] == 0.0f);
+  CHECK(test::maxAbs(cpu.heights()) > 0.01);
+  detail::destroy(c, image.value());
 }
