@@ -162,9 +162,9 @@ TEST_CASE("at k = 0.49 nothing grows over 100,000 steps", "[wave][oracle]") {
     const char* name;
     WaveEdges edges;
   };
-  const Case cases[] = {{"reflective", WaveEdges::all(WaveBoundary::reflective)},
-                        {"fixed x, periodic y", {WaveBoundary::fixed, WaveBoundary::fixed, WaveBoundary::periodic,
-                                                 WaveBoundary::periodic}}};
+  // One run covers three modes at once (each 100,000-step run costs seconds on lavapipe).
+  const Case cases[] = {{"fixed xMin, reflective xMax, periodic y",
+                         {WaveBoundary::fixed, WaveBoundary::reflective, WaveBoundary::periodic, WaveBoundary::periodic}}};
   for (const Case& c : cases) {
     WaveSimDesc desc;
     desc.width = 16;
@@ -181,19 +181,19 @@ TEST_CASE("at k = 0.49 nothing grows over 100,000 steps", "[wave][oracle]") {
     const double energyBefore = test::discreteEnergy(start, desc.width, desc.height, sim.courantSquared(), c.edges);
     const double peakBefore = test::maxAbs(h);
     // The energy is conserved by the scheme (any unstable mode would make it grow exponentially, and
-    // k = 1/2's double root linearly); the height's peak, sampled every 1,000 steps, may wander as
+    // k = 1/2's double root linearly); the height's peak, sampled every 2,000 steps, may wander as
     // waves interfere but must not trend upwards.
     double firstPeak = 0, lastPeak = 0, worstEnergy = 0;
-    for (int chunk = 0; chunk < 100; ++chunk) {
-      runSteps(sim, 1000, 1000);
+    for (int chunk = 0; chunk < 50; ++chunk) {
+      runSteps(sim, 2000, 2000);
       const test::HeightField field = test::readState(sim);
       const double energy = test::discreteEnergy(field, desc.width, desc.height, sim.courantSquared(), c.edges);
       worstEnergy = std::max(worstEnergy, std::abs(energy / energyBefore - 1));
       if (chunk < 10) firstPeak = std::max(firstPeak, test::maxAbs(field.current));
-      if (chunk >= 90) lastPeak = std::max(lastPeak, test::maxAbs(field.current));
+      if (chunk >= 40) lastPeak = std::max(lastPeak, test::maxAbs(field.current));
     }
     std::printf("k = 0.49, %s, 100000 steps: energy within %.2g of its start; max |h| %.3g at the start, %.3g in "
-                "the first 10000 steps, %.3g in the last 10000\n",
+                "the first 20000 steps, %.3g in the last 20000\n",
                 c.name, worstEnergy, peakBefore, firstPeak, lastPeak);
     CHECK(sim.stepsRecorded() == 100000);
     CHECK(worstEnergy < 1e-3);

@@ -129,8 +129,8 @@ void runScenario(const Scenario& scenario) {
               scenario.name, current, previous, test::maxAbs(cpu.heights()));
   CHECK(current <= kTolerance * scale);
   CHECK(previous <= kTolerance * scale);
-  // The water still moves: a dead simulation would match trivially.
-  CHECK(test::maxAbs(cpu.heights()) > 0.01);
+  // The water still moves (absorbing edges let most of it leave): a dead simulation would match trivially.
+  CHECK(test::maxAbs(cpu.heights()) > 1e-3);
   if (scenario.obstacles) {
     for (size_t i = 0; i < cpu.obstacles().size(); ++i)
       if (cpu.obstacles()[i] != 0) REQUIRE(gpuState.current[i] == 0.0f);
