@@ -42,6 +42,7 @@ struct WaveSpecialization {
   uint32_t edgeXMin = 0, edgeXMax = 0, edgeYMin = 0, edgeYMax = 0;
   int32_t spongeWidth = 1;
   VkBool32 obstacles = VK_FALSE;
+  VkBool32 countNonFinite = VK_TRUE;
 };
 constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
     {gpu::kWaveSpecGroupX, offsetof(WaveSpecialization, groupX), 4},
@@ -54,6 +55,7 @@ constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
     {gpu::kWaveSpecEdgeYMax, offsetof(WaveSpecialization, edgeYMax), 4},
     {gpu::kWaveSpecSpongeWidth, offsetof(WaveSpecialization, spongeWidth), 4},
     {gpu::kWaveSpecObstacles, offsetof(WaveSpecialization, obstacles), 4},
+    {gpu::kWaveSpecCountNonFinite, offsetof(WaveSpecialization, countNonFinite), 4},
 };
 
 // Where the wave passes keep the height and mask images between passes and between frames.
@@ -282,7 +284,9 @@ struct WaveSim::State {
   detail::GpuBuffer stateUpload;     // host visible, allocated by the first setState: 2 * cells floats per slot
   detail::GpuBuffer maskUpload;      // host visible, allocated by the first setObstacles: cells bytes per slot
 
-  detail::ComputePipeline step, stepWithObstacles, disturb, publish;
+  // [obstacles][counting]: the first step of a record counts non-finite cells, the others do not.
+  detail::ComputePipeline step[2][2];
+  detail::ComputePipeline disturb, publish;
   VkDescriptorPool stepPool = VK_NULL_HANDLE, disturbPool = VK_NULL_HANDLE, publishPool = VK_NULL_HANDLE;
   VkDescriptorSet stepSets[2]{};     // [i]: h = heights[i], h_prev = heights[1 - i]
   VkDescriptorSet publishSets[2]{};
@@ -323,7 +327,8 @@ struct WaveSim::State {
     const detail::ContextState& c = *context;
     for (VkDescriptorPool pool : {stepPool, disturbPool, publishPool})
       if (pool != VK_NULL_HANDLE) c.vk.vkDestroyDescriptorPool(c.device, pool, c.allocator);
-    for (detail::ComputePipeline* p : {&step, &stepWithObstacles, &disturb, &publish}) detail::destroy(c, *p);
+    for (detail::ComputePipeline* p : {&step[0][0], &step[0][1], &step[1][0], &step[1][1], &disturb, &publish})
+      detail::destroy(c, *p);
     if (sampler != VK_NULL_HANDLE) c.vk.vkDestroySampler(c.device, sampler, c.allocator);
     for (detail::GpuImage* image : {&heights[0], &heights[1], &mask, &surfaceImage, &blend}) detail::destroy(c, *image);
     for (detail::GpuBuffer* buffer : {&counter, &counterReadback, &footprints, &stateUpload, &maskUpload})
@@ -464,16 +469,17 @@ Status WaveSim::State::createPipelines() {
       detail::computeBinding(1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
       detail::computeBinding(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
       detail::computeBinding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)};
-  if (Status s = build("WaveSim step", spirv::wave_step_comp, stepBindings, sizeof(gpu::WaveStepConstants),
-                       specialization, step);
-      !s)
-    return s;
-  WaveSpecialization withObstacles = specialization;
-  withObstacles.obstacles = VK_TRUE;
-  if (Status s = build("WaveSim step with obstacles", spirv::wave_step_comp, stepBindings,
-                       sizeof(gpu::WaveStepConstants), withObstacles, stepWithObstacles);
-      !s)
-    return s;
+  for (uint32_t obstacles = 0; obstacles < 2; ++obstacles) {
+    for (uint32_t counting = 0; counting < 2; ++counting) {
+      WaveSpecialization variant = specialization;
+      variant.obstacles = obstacles != 0 ? VK_TRUE : VK_FALSE;
+      variant.countNonFinite = counting != 0 ? VK_TRUE : VK_FALSE;
+      if (Status s = build("WaveSim step", spirv::wave_step_comp, stepBindings, sizeof(gpu::WaveStepConstants), variant,
+                           step[obstacles][counting]);
+          !s)
+        return s;
+    }
+  }
 
   const bool withBlend = desc.blendFormat != VK_FORMAT_UNDEFINED;
   const VkDescriptorSetLayoutBinding disturbBindings[] = {
@@ -510,7 +516,8 @@ Status WaveSim::State::createPipelines() {
   disturbPool = pool.value();
 
   for (uint32_t i = 0; i < 2; ++i) {
-    Result<VkDescriptorSet> set = detail::allocateDescriptorSet(c, stepPool, step.setLayout, "WaveSim step");
+    // All four step variants have identically defined set layouts, so these sets serve each of them.
+    Result<VkDescriptorSet> set = detail::allocateDescriptorSet(c, stepPool, step[0][0].setLayout, "WaveSim step");
     if (!set) return set.status();
     stepSets[i] = set.value();
     detail::DescriptorWriter(stepSets[i])
@@ -698,8 +705,6 @@ bool WaveSim::State::disturbances(VkCommandBuffer cmd, uint32_t slot, bool state
 void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count) {
   if (count == 0) return;
   const detail::VulkanFunctions& vk = context->vk;
-  const detail::ComputePipeline& pipeline = obstaclesActive ? stepWithObstacles : step;
-  vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
   gpu::WaveStepConstants constants{};
   constants.courantSquared = derived.courantSquared;
   constants.dampingPerStep = derived.dampingPerStep;
@@ -707,13 +712,18 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count) {
   constants.murDiagonalCoefficient = murDiagonal;
   constants.spongeStrength = desc.spongeStrength;
   constants.spongeInverseWidth = 1.0f / float(std::max(desc.spongeWidth, 1u));
-  detail::pushConstants(*context, cmd, pipeline, constants);
   const uint32_t groupsX = detail::divideRoundingUp(desc.width, gpu::kWaveGroupSize);
   const uint32_t groupsY = detail::divideRoundingUp(desc.height, gpu::kWaveGroupSize);
+  const uint32_t obstacles = obstaclesActive ? 1 : 0;
   for (uint32_t i = 0; i < count; ++i) {
     // Each step reads what the previous one wrote and overwrites what it read.
     if (i > 0) detail::computeToComputeBarrier(vk, cmd);
-    vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.layout, 0, 1, &stepSets[current], 0,
+    if (i < 2) {
+      const detail::ComputePipeline& pipeline = step[obstacles][i == 0 ? 1 : 0];
+      vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+      if (i == 0) detail::pushConstants(*context, cmd, pipeline, constants);
+    }
+    vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, step[0][0].layout, 0, 1, &stepSets[current], 0,
                                nullptr);
     vk.vkCmdDispatch(cmd, groupsX, groupsY, 1);
     current = 1 - current;

@@ -43,6 +43,7 @@ GLINT_CONST uint kWaveSpecEdgeYMin = 6;
 GLINT_CONST uint kWaveSpecEdgeYMax = 7;
 GLINT_CONST uint kWaveSpecSpongeWidth = 8;
 GLINT_CONST uint kWaveSpecObstacles = 9;
+GLINT_CONST uint kWaveSpecCountNonFinite = 10;
 
 struct WaveStepConstants {
   float courantSquared;          // k

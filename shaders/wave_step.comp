@@ -12,6 +12,10 @@
 
 layout(constant_id = kWaveSpecSpongeWidth) const int kSpongeWidth = 1;
 layout(constant_id = kWaveSpecObstacles) const bool kObstacles = false;
+// Only the first step of a record counts non-finite heights: bad values enter h only between records
+// (disturbances, uploads, outside writes), and every step's output is finite, so the later steps of a
+// record would count nothing; skipping the test and its atomic there saves about a tenth of a step.
+layout(constant_id = kWaveSpecCountNonFinite) const bool kCountNonFinite = true;
 
 layout(binding = 0, r32f) uniform readonly image2D heightNow;
 layout(binding = 1, r32f) uniform image2D heightPrev;
@@ -28,9 +32,12 @@ const bool kAnySponge = kEdgeXMin == kWaveBoundarySponge || kEdgeXMax == kWaveBo
 
 bool isObstacle(ivec2 p) { return kObstacles && imageLoad(obstacles, p).r != 0u; }
 
-float heightNeighbour(ivec2 p) {
-  if (!resolveNeighbour(p)) return 0.0;
-  return imageLoad(heightNow, p).r;
+// The four neighbours with the edge rule applied by selects on specialization constants rather than
+// by branches, so every invocation runs the same few instructions: an edge clamps (reflective, and
+// the ghost of fixed, which then reads 0) or wraps (periodic).
+int neighbourIndex(int i, int size, bool below, uint mode) {
+  if (below) return mode == kWaveBoundaryPeriodic ? (i < 0 ? size - 1 : i) : max(i, 0);
+  return mode == kWaveBoundaryPeriodic ? (i >= size ? 0 : i) : min(i, size - 1);
 }
 
 void spongeBand(uint mode, int distance, inout float sigma) {
@@ -49,21 +56,17 @@ float spongeFactor(ivec2 p) {
 }
 
 float updateCell(ivec2 p, float hc) {
-  if (!waveFinite(hc)) atomicAdd(guard.nonFiniteCells, 1u);
+  if (kCountNonFinite && !waveFinite(hc)) atomicAdd(guard.nonFiniteCells, 1u);
   if (isObstacle(p)) return 0.0;
   float hp = imageLoad(heightPrev, p).r;
-  float left, right, down, up;
-  if (p.x > 0 && p.y > 0 && p.x < kWidth - 1 && p.y < kHeight - 1) {
-    left = imageLoad(heightNow, p + ivec2(-1, 0)).r;
-    right = imageLoad(heightNow, p + ivec2(1, 0)).r;
-    down = imageLoad(heightNow, p + ivec2(0, -1)).r;
-    up = imageLoad(heightNow, p + ivec2(0, 1)).r;
-  } else {
-    left = heightNeighbour(p + ivec2(-1, 0));
-    right = heightNeighbour(p + ivec2(1, 0));
-    down = heightNeighbour(p + ivec2(0, -1));
-    up = heightNeighbour(p + ivec2(0, 1));
-  }
+  float left = imageLoad(heightNow, ivec2(neighbourIndex(p.x - 1, kWidth, true, kEdgeXMin), p.y)).r;
+  float right = imageLoad(heightNow, ivec2(neighbourIndex(p.x + 1, kWidth, false, kEdgeXMax), p.y)).r;
+  float down = imageLoad(heightNow, ivec2(p.x, neighbourIndex(p.y - 1, kHeight, true, kEdgeYMin))).r;
+  float up = imageLoad(heightNow, ivec2(p.x, neighbourIndex(p.y + 1, kHeight, false, kEdgeYMax))).r;
+  if (kEdgeXMin == kWaveBoundaryFixed && p.x == 0) left = 0.0;
+  if (kEdgeXMax == kWaveBoundaryFixed && p.x == kWidth - 1) right = 0.0;
+  if (kEdgeYMin == kWaveBoundaryFixed && p.y == 0) down = 0.0;
+  if (kEdgeYMax == kWaveBoundaryFixed && p.y == kHeight - 1) up = 0.0;
   float sum = ((left + right) + down) + up;
   float laplacian = sum - 4.0 * hc;
   float v = (hc - hp) + pc.courantSquared * laplacian;
@@ -75,7 +78,7 @@ float updateCell(ivec2 p, float hc) {
 
 void writeMurCell(ivec2 edge, float hIn, float inNew, float coefficient) {
   float hEdge = imageLoad(heightNow, edge).r;
-  if (!waveFinite(hEdge)) atomicAdd(guard.nonFiniteCells, 1u);
+  if (kCountNonFinite && !waveFinite(hEdge)) atomicAdd(guard.nonFiniteCells, 1u);
   float value = 0.0;
   if (!isObstacle(edge)) {
     value = hIn + coefficient * (inNew - hEdge);
