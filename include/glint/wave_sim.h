@@ -198,8 +198,11 @@ class WaveSim {
   WaveBlendTarget blendTarget() const;
   WaveStateImages stateImages() const;
 
-  // Cells found not finite (NaN or infinite) and reset to 0 since create, counted on the GPU; each bad
-  // value is counted once, in the step that meets it. nonFiniteCells() is as of the frame recorded
+  // Cells found not finite (NaN or infinite) and reset to 0 since create, counted on the GPU. Every
+  // height a step writes is finite (a non-finite result, a neighbour's NaN included, is written as 0),
+  // so bad values can only enter between records (a blend image holding one, a write from outside) and
+  // the first step of each record counts the cells it finds holding one: each bad value once, and it
+  // never spreads past that step. nonFiniteCells() is as of the frame recorded
   // framesInFlight record() calls ago (complete by the frames-in-flight rule, so this reads host
   // memory without a stall). nonFiniteCellsWhenIdle() is as of the latest record(): call it only when
   // that command buffer has completed (e.g. after vkQueueWaitIdle in a tool or test).

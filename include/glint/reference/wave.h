@@ -12,7 +12,8 @@
 // Obstacle cells stay 0 (their neighbours see a fixed wall). A cell on an absorbing edge follows
 // Mur's rule from its inward neighbour's old and new heights (see WaveBoundary::absorbing).
 // Guard: every cell whose current height is not finite is counted, and any new height that is not
-// finite is replaced by 0, so one bad value never spreads beyond the step that meets it.
+// finite is replaced by 0, so one bad value never spreads beyond the step that meets it. (The GPU
+// counts only in the first step of a record, which finds the same cells: no step writes a bad value.)
 //
 // The reference trusts its inputs (WaveSim::create validates the same parameters and says what is
 // wrong); sizes that do not match the grid are ignored.
