@@ -2,6 +2,8 @@
 // device is usable. Exits 0 on success.
 #include <glint/context.h>
 #include <glint/headless.h>
+#include <glint/reference.h>
+#include <glint/wave_sim.h>
 
 #include <cstdio>
 
@@ -14,5 +16,23 @@ int main() {
   const glint::DeviceRequirements requirements = glint::deviceRequirements();
   std::printf("consumer: glint context on %s (needs Vulkan %u.%u)\n", device->deviceName().c_str(),
               VK_API_VERSION_MAJOR(requirements.apiVersion), VK_API_VERSION_MINOR(requirements.apiVersion));
-  return device->context().device() == device->device() ? 0 : 1;
+  // The water, as an engine would use it: created, recorded, and its CPU reference stepped.
+  glint::WaveSimDesc waveDesc;
+  waveDesc.width = 16;
+  waveDesc.height = 16;
+  glint::Result<glint::WaveSim> sim = glint::WaveSim::create(device->context(), waveDesc);
+  if (!sim) {
+    std::fprintf(stderr, "consumer: %s\n", sim.message().c_str());
+    return 1;
+  }
+  if (!sim->addDrop({8.0f, 8.0f, 3.0f, 0.1f}) ||
+      !device->submit([&](VkCommandBuffer cmd) { sim->record(cmd, 1.0 / 60.0); })) {
+    std::fprintf(stderr, "consumer: recording the water failed\n");
+    return 1;
+  }
+  glint::reference::WaveReference reference({16, 16, sim->courantSquared()});
+  reference.addDrop({8.0f, 8.0f, 3.0f, 0.1f});
+  reference.applyDisturbances();
+  reference.step();
+  return device->context().device() == device->device() && reference.heightAt(8, 8) > 0.0f ? 0 : 1;
 }
