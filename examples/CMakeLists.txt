@@ -54,3 +54,9 @@ endif()
 # glint-bake: offline baking, one subcommand per file.
 add_executable(glint-bake glint_bake.cpp bake_lut.cpp)
 target_link_libraries(glint-bake PRIVATE glint::glint glint::io CLI11::CLI11)
+
+# glint-wave: the simulation headless, from an EXR to an EXR.
+if(TARGET glint::io)
+  add_executable(glint-wave glint_wave.cpp)
+  target_link_libraries(glint-wave PRIVATE glint::glint glint::io CLI11::CLI11)
+endif()
