@@ -340,7 +340,9 @@ int main(int argc, char** argv) {
       check(vkCreateSemaphore(vkDevice, &semaphore, nullptr, &slot.acquired), "vkCreateSemaphore");
     }
 
-    bool paused = false, markerWritten = false;
+    bool paused = false, markerWritten = false, toksvig = true;
+    float waveSpeed = simulation.desc().waveSpeed, damping = simulation.desc().dampingPerSecond;
+    std::string physicsError;
     auto last = std::chrono::steady_clock::now();
     float seconds = 0.0f;
     for (uint32_t frame = 0; !glfwWindowShouldClose(window) && (frames == 0 || frame < frames); ++frame) {
@@ -374,11 +376,19 @@ int main(int argc, char** argv) {
       ImGui::Begin("glint WaveSim");
       ImGui::Text("%s", gpu.deviceName().c_str());
       ImGui::Text("GPU ms: simulation %.3f  publish %.3f  draw %.2f", times.simulation, times.publish, times.draw);
-      const glint::WaveSim& wave = simulation.sim();
+      glint::WaveSim& wave = simulation.sim();
       ImGui::Text("grid %u x %u, k = %.3f, %.0f steps/s, damping %.4f per step", simulation.desc().gridSize,
                   simulation.desc().gridSize, wave.courantSquared(), wave.stepRate(), wave.dampingPerStep());
       ImGui::Text("steps recorded %llu, non-finite cells reset %u", (unsigned long long)wave.stepsRecorded(),
                   wave.nonFiniteCells());
+      // Physics from the panel: setPhysics validates like create, so a speed over the bound is refused.
+      if (ImGui::SliderFloat("wave speed", &waveSpeed, 0.02f, 1.2f) ||
+          ImGui::SliderFloat("damping /s", &damping, 0.0f, 3.0f)) {
+        if (glint::Status status = wave.setPhysics(waveSpeed, damping); !status) physicsError = status.message();
+        else physicsError.clear();
+      }
+      if (!physicsError.empty()) ImGui::TextWrapped("%s", physicsError.c_str());
+      ImGui::Checkbox("Toksvig highlight", &toksvig);
       bool rain = simulation.rain(), boat = simulation.boat();
       if (ImGui::Checkbox("rain (R)", &rain)) simulation.setRain(rain);
       ImGui::SameLine();
@@ -407,6 +417,7 @@ int main(int argc, char** argv) {
       view.seconds = seconds;
       view.boat = simulation.boatPose();
       view.showBoat = simulation.boat();
+      view.toksvigHighlight = toksvig;
       renderer.record(slot.cmd, frame % kFramesInFlight, view, swapchain.views[imageIndex]);
       timer.mark(slot.cmd, timerSlot, pond::Stage::draw);
       VkRenderPassBeginInfo overlay{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};

@@ -1014,6 +1014,23 @@ uint32_t WaveSim::nonFiniteCellsWhenIdle() const {
   return static_cast<const uint32_t*>(s.counterReadback.mapped)[(s.frame - 1) % s.desc.framesInFlight];
 }
 
+Status WaveSim::setPhysics(float waveSpeed, float dampingPerSecond) {
+  State& s = *state_;
+  WaveSimDesc desc = s.desc;
+  if (desc.courantSquared != 0.0f && waveSpeed != 0.0f)
+    return invalid("WaveSim::setPhysics: waveSpeed = " + number(waveSpeed) +
+                   ": this simulation was given k directly (courantSquared); pass 0");
+  desc.waveSpeed = desc.courantSquared != 0.0f ? desc.waveSpeed : waveSpeed;
+  desc.dampingPerSecond = dampingPerSecond;
+  Result<Derived> derived = checkDesc(*s.context, desc);
+  if (!derived) return derived.status();
+  s.desc = desc;
+  s.derived = derived.value();
+  s.mur = reference::murCoefficient(s.derived.courantSquared);
+  s.murDiagonal = reference::murDiagonalCoefficient(s.derived.courantSquared);
+  return {};
+}
+
 float WaveSim::courantSquared() const { return state_->derived.courantSquared; }
 float WaveSim::dampingPerStep() const { return state_->derived.dampingPerStep; }
 double WaveSim::stepRate() const { return state_->derived.stepRate; }

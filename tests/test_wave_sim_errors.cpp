@@ -436,3 +436,38 @@ TEST_CASE("a drop is the stated bump and a moving body conserves the volume", "[
   CHECK(std::abs(volume - dropVolume) < 1e-4 * boatVolume);
   CHECK(test::maxAbs(field.current) > 0.05 * shape.depth);  // it did make waves
 }
+
+TEST_CASE("setPhysics changes speed and damping at run time, validated like create", "[wave][errors]") {
+  test::GpuTest gpu;
+  WaveSimDesc desc;
+  desc.width = desc.height = 32;
+  desc.cellSize = 0.05f;
+  desc.waveSpeed = 1.0f;
+  desc.stepRate = 60.0f;
+  Result<WaveSim> sim = WaveSim::create(test::context(), desc);
+  GLINT_REQUIRE_OK(sim);
+  const float k = sim->courantSquared();
+  CHECK(k == Approx(std::pow(1.0 / 60.0 / 0.05, 2.0)));
+
+  GLINT_REQUIRE_OK(sim->setPhysics(0.5f, 2.0f));
+  CHECK(sim->courantSquared() == Approx(k / 4.0f));
+  CHECK(sim->dampingPerStep() == Approx(std::exp(-2.0 / 60.0)));
+
+  // Over the bound: the same error as create, and nothing changes.
+  const Status tooFast = sim->setPhysics(3.0f, 0.0f);
+  CHECK(tooFast.code() == ErrorCode::invalidArgument);
+  CHECK(tooFast.message().find("stability bound") != std::string::npos);
+  CHECK(sim->courantSquared() == Approx(k / 4.0f));
+  const Status negative = sim->setPhysics(0.5f, -1.0f);
+  CHECK(negative.message().find("dampingPerSecond = -1") != std::string::npos);
+  CHECK(sim->dampingPerStep() == Approx(std::exp(-2.0 / 60.0)));
+
+  // The new physics is what the GPU runs: it still matches the reference stepped with it.
+  GLINT_REQUIRE_OK(sim->setState(test::randomField(32, 32, 7, 0.1f)));
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim->recordSteps(cmd, 20); }));
+  reference::WaveReference cpu(test::referenceParameters(sim.value(), desc));
+  cpu.setState(test::randomField(32, 32, 7, 0.1f));
+  cpu.applyDisturbances();
+  cpu.step(20);
+  CHECK(test::maxAbsDifference(test::readState(sim.value()).current, cpu.heights()) < 1e-6);
+}

@@ -218,6 +218,13 @@ class WaveSim {
   uint32_t nonFiniteCells() const;
   uint32_t nonFiniteCellsWhenIdle() const;
 
+  // Changes the wave speed and the damping from the next record() on (a tool's sliders, weather),
+  // validated exactly as create() validates them: a k over the bound is the same error, and on any
+  // error nothing changes. The step rate may be raised again if raiseStepRateForStability is set. With
+  // a description that gave k directly (courantSquared > 0), waveSpeed must be 0 and only the damping
+  // changes.
+  Status setPhysics(float waveSpeed, float dampingPerSecond);
+
   // The parameters in effect (after derivation and any automatic raise of the step rate).
   float courantSquared() const;   // k per step
   float dampingPerStep() const;   // d per step
