@@ -32,10 +32,7 @@ double median(std::vector<double> values) {
 
 // Per frame in flight: a command buffer, a fence, and a buffer the finished frame is copied into when
 // it is one the program writes out (the only read-back, and it happens frames later).
-struct Slot {
-  VkCommandPool pool = VK_NULL_HANDLE;
-  VkCommandBuffer cmd = VK_NULL_HANDLE;
-  VkFence fence = VK_NULL_HANDLE;
+struct Slot : pond::FrameSlot {
   pond::GpuBuffer pixels;
   std::optional<uint32_t> pendingFrame;  // the frame whose pixels are on their way into `pixels`
 };
@@ -95,16 +92,7 @@ int main(int argc, char** argv) {
 
     std::vector<Slot> slots(kFramesInFlight);
     for (Slot& slot : slots) {
-      VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-      poolInfo.queueFamilyIndex = gpu.queueFamilyIndex();
-      check(vkCreateCommandPool(vkDevice, &poolInfo, nullptr, &slot.pool), "vkCreateCommandPool");
-      VkCommandBufferAllocateInfo allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-      allocate.commandPool = slot.pool;
-      allocate.commandBufferCount = 1;
-      check(vkAllocateCommandBuffers(vkDevice, &allocate, &slot.cmd), "vkAllocateCommandBuffers");
-      VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-      fenceInfo.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-      check(vkCreateFence(vkDevice, &fenceInfo, nullptr, &slot.fence), "vkCreateFence");
+      static_cast<pond::FrameSlot&>(slot) = pond::createFrameSlot(vkDevice, gpu.queueFamilyIndex());
       slot.pixels = objects.createBuffer(VkDeviceSize(width) * height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     }
 
@@ -222,8 +210,7 @@ int main(int argc, char** argv) {
     for (const std::string& path : written) std::printf("wrote %s\n", path.c_str());
 
     for (Slot& slot : slots) {
-      vkDestroyFence(vkDevice, slot.fence, nullptr);
-      vkDestroyCommandPool(vkDevice, slot.pool, nullptr);
+      pond::destroy(vkDevice, slot);
       objects.destroy(slot.pixels);
     }
     objects.destroy(color);

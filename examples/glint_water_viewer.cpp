@@ -318,24 +318,12 @@ int main(int argc, char** argv) {
     ImGui_ImplVulkan_DestroyFontUploadObjects();
 
     // Per frame in flight: a command buffer, a fence and the semaphore the acquire signals.
-    struct Slot {
-      VkCommandPool pool;
-      VkCommandBuffer cmd;
-      VkFence fence;
-      VkSemaphore acquired;
+    struct Slot : pond::FrameSlot {
+      VkSemaphore acquired = VK_NULL_HANDLE;
     };
     std::vector<Slot> slots(kFramesInFlight);
     for (Slot& slot : slots) {
-      VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-      poolInfo.queueFamilyIndex = gpu.queueFamilyIndex();
-      check(vkCreateCommandPool(vkDevice, &poolInfo, nullptr, &slot.pool), "vkCreateCommandPool");
-      VkCommandBufferAllocateInfo allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-      allocate.commandPool = slot.pool;
-      allocate.commandBufferCount = 1;
-      check(vkAllocateCommandBuffers(vkDevice, &allocate, &slot.cmd), "vkAllocateCommandBuffers");
-      VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-      fenceInfo.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-      check(vkCreateFence(vkDevice, &fenceInfo, nullptr, &slot.fence), "vkCreateFence");
+      static_cast<pond::FrameSlot&>(slot) = pond::createFrameSlot(vkDevice, gpu.queueFamilyIndex());
       VkSemaphoreCreateInfo semaphore{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
       check(vkCreateSemaphore(vkDevice, &semaphore, nullptr, &slot.acquired), "vkCreateSemaphore");
     }
@@ -460,8 +448,7 @@ int main(int argc, char** argv) {
     ImGui::DestroyContext();
     for (Slot& slot : slots) {
       vkDestroySemaphore(vkDevice, slot.acquired, nullptr);
-      vkDestroyFence(vkDevice, slot.fence, nullptr);
-      vkDestroyCommandPool(vkDevice, slot.pool, nullptr);
+      pond::destroy(vkDevice, slot);
     }
     vkDestroyDescriptorPool(vkDevice, uiPool, nullptr);
     for (VkFramebuffer framebuffer : swapchain.framebuffers) vkDestroyFramebuffer(vkDevice, framebuffer, nullptr);

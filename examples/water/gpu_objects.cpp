@@ -87,6 +87,47 @@ void GpuObjects::destroy(GpuBuffer& buffer) {
   buffer = {};
 }
 
+FrameSlot createFrameSlot(VkDevice device, uint32_t queueFamily) {
+  FrameSlot slot;
+  VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+  poolInfo.queueFamilyIndex = queueFamily;
+  check(vkCreateCommandPool(device, &poolInfo, nullptr, &slot.pool), "vkCreateCommandPool");
+  VkCommandBufferAllocateInfo allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  allocate.commandPool = slot.pool;
+  allocate.commandBufferCount = 1;
+  check(vkAllocateCommandBuffers(device, &allocate, &slot.cmd), "vkAllocateCommandBuffers");
+  VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  fenceInfo.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+  check(vkCreateFence(device, &fenceInfo, nullptr, &slot.fence), "vkCreateFence");
+  return slot;
+}
+
+void destroy(VkDevice device, FrameSlot& slot) {
+  if (slot.fence) vkDestroyFence(device, slot.fence, nullptr);
+  if (slot.pool) vkDestroyCommandPool(device, slot.pool, nullptr);  // frees its command buffer
+  slot = {};
+}
+
+void beginColorPass(VkCommandBuffer cmd, VkImageView color, VkExtent2D extent, VkAttachmentLoadOp load,
+                    const VkRenderingAttachmentInfo* depth) {
+  VkRenderingAttachmentInfo attachment{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
+  attachment.imageView = color;
+  attachment.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  attachment.loadOp = load;
+  attachment.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  VkRenderingInfo info{VK_STRUCTURE_TYPE_RENDERING_INFO};
+  info.renderArea = {{0, 0}, extent};
+  info.layerCount = 1;
+  info.colorAttachmentCount = 1;
+  info.pColorAttachments = &attachment;
+  info.pDepthAttachment = depth;
+  vkCmdBeginRendering(cmd, &info);
+  const VkViewport viewport{0, 0, float(extent.width), float(extent.height), 0, 1};
+  const VkRect2D scissor{{0, 0}, extent};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+}
+
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout oldLayout,
                   VkImageLayout newLayout, VkPipelineStageFlags2 srcStages, VkAccessFlags2 srcAccess,
                   VkPipelineStageFlags2 dstStages, VkAccessFlags2 dstAccess) {

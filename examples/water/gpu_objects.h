@@ -50,6 +50,20 @@ class GpuObjects {
   VkPhysicalDeviceMemoryProperties memory_{};
 };
 
+// Per frame in flight: a command pool with one primary command buffer, and a fence created signalled.
+struct FrameSlot {
+  VkCommandPool pool = VK_NULL_HANDLE;
+  VkCommandBuffer cmd = VK_NULL_HANDLE;
+  VkFence fence = VK_NULL_HANDLE;
+};
+FrameSlot createFrameSlot(VkDevice device, uint32_t queueFamily);
+void destroy(VkDevice device, FrameSlot& slot);
+
+// Begins dynamic rendering into one colour view covering `extent` (plus an optional depth attachment)
+// and sets the viewport and scissor to it.
+void beginColorPass(VkCommandBuffer cmd, VkImageView color, VkExtent2D extent, VkAttachmentLoadOp load,
+                    const VkRenderingAttachmentInfo* depth = nullptr);
+
 // The one image barrier helper of the demo (synchronization2).
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout oldLayout,
                   VkImageLayout newLayout, VkPipelineStageFlags2 srcStages, VkAccessFlags2 srcAccess,

@@ -293,21 +293,7 @@ void PondRenderer::record(VkCommandBuffer cmd, uint32_t slot, const PondFrame& f
   imageBarrier(cmd, waterNormals_.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
                VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, normalsWritten_ ? kNormalsRead.stages : VK_PIPELINE_STAGE_2_NONE,
                VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-  VkRenderingAttachmentInfo normals{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  normals.imageView = waterNormals_.view;
-  normals.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  normals.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  normals.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  VkRenderingInfo normalsPass{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  normalsPass.renderArea = {{0, 0}, {desc_.waterGridSize, desc_.waterGridSize}};
-  normalsPass.layerCount = 1;
-  normalsPass.colorAttachmentCount = 1;
-  normalsPass.pColorAttachments = &normals;
-  vkCmdBeginRendering(cmd, &normalsPass);
-  const VkViewport normalsViewport{0, 0, float(desc_.waterGridSize), float(desc_.waterGridSize), 0, 1};
-  const VkRect2D normalsScissor{{0, 0}, {desc_.waterGridSize, desc_.waterGridSize}};
-  vkCmdSetViewport(cmd, 0, 1, &normalsViewport);
-  vkCmdSetScissor(cmd, 0, 1, &normalsScissor);
+  beginColorPass(cmd, waterNormals_.view, {desc_.waterGridSize, desc_.waterGridSize}, VK_ATTACHMENT_LOAD_OP_DONT_CARE);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, normalsPipeline_);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdEndRendering(cmd);
@@ -326,21 +312,7 @@ void PondRenderer::record(VkCommandBuffer cmd, uint32_t slot, const PondFrame& f
                VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
                VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_2_COLOR_ATTACHMENT_READ_BIT);
-  VkRenderingAttachmentInfo light{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  light.imageView = caustics_.view;
-  light.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  light.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  light.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  VkRenderingInfo causticsPass{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  causticsPass.renderArea = {{0, 0}, {desc_.causticsSize, desc_.causticsSize}};
-  causticsPass.layerCount = 1;
-  causticsPass.colorAttachmentCount = 1;
-  causticsPass.pColorAttachments = &light;
-  vkCmdBeginRendering(cmd, &causticsPass);
-  const VkViewport lightViewport{0, 0, float(desc_.causticsSize), float(desc_.causticsSize), 0, 1};
-  const VkRect2D lightScissor{{0, 0}, {desc_.causticsSize, desc_.causticsSize}};
-  vkCmdSetViewport(cmd, 0, 1, &lightViewport);
-  vkCmdSetScissor(cmd, 0, 1, &lightScissor);
+  beginColorPass(cmd, caustics_.view, {desc_.causticsSize, desc_.causticsSize}, VK_ATTACHMENT_LOAD_OP_CLEAR);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, causticsPipeline_);
   vkCmdBindVertexBuffers(cmd, 0, 1, &waterGrid_.buffer, &zero);
   vkCmdBindIndexBuffer(cmd, waterIndices_.buffer, 0, VK_INDEX_TYPE_UINT32);
@@ -357,28 +329,13 @@ void PondRenderer::record(VkCommandBuffer cmd, uint32_t slot, const PondFrame& f
                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT,
                VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT,
                VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_2_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT);
-  VkRenderingAttachmentInfo color{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
-  color.imageView = target;
-  color.imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
-  color.loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // the sky covers every pixel
-  color.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   VkRenderingAttachmentInfo depth{VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO};
   depth.imageView = depth_.view;
   depth.imageLayout = VK_IMAGE_LAYOUT_DEPTH_ATTACHMENT_OPTIMAL;
   depth.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   depth.storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
   depth.clearValue.depthStencil = {1.0f, 0};
-  VkRenderingInfo scenePass{VK_STRUCTURE_TYPE_RENDERING_INFO};
-  scenePass.renderArea = {{0, 0}, desc_.extent};
-  scenePass.layerCount = 1;
-  scenePass.colorAttachmentCount = 1;
-  scenePass.pColorAttachments = &color;
-  scenePass.pDepthAttachment = &depth;
-  vkCmdBeginRendering(cmd, &scenePass);
-  const VkViewport viewport{0, 0, float(desc_.extent.width), float(desc_.extent.height), 0, 1};
-  const VkRect2D scissor{{0, 0}, desc_.extent};
-  vkCmdSetViewport(cmd, 0, 1, &viewport);
-  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  beginColorPass(cmd, target, desc_.extent, VK_ATTACHMENT_LOAD_OP_DONT_CARE, &depth);  // the sky covers every pixel
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, sky_);
   vkCmdDraw(cmd, 3, 1, 0, 0);
   vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, terrainPipeline_);
