@@ -31,6 +31,9 @@ if(TARGET glint::io)
     gpu.cpp
     test_io.cpp
   )
+  # Normal-map files and the Toksvig chain on the real maps; the tests write odd files with OpenImageIO.
+  target_sources(glint-io-tests PRIVATE test_normal_map_files.cpp test_toksvig_real_maps.cpp toksvig_test_support.cpp)
+  target_link_libraries(glint-io-tests PRIVATE PkgConfig::OpenImageIO)
   target_link_libraries(glint-io-tests PRIVATE glint::glint glint::io Catch2::Catch2)
   target_include_directories(glint-io-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
   target_compile_definitions(glint-io-tests PRIVATE GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data"

@@ -121,7 +121,7 @@ void check(ChainError& error, size_t level, uint32_t x, uint32_t y, uint32_t c, 
   const float ref = 0.5f * (lo + hi);
   const float slack = kRelative * std::max(std::abs(lo), std::abs(hi));
   const bool inside = std::isfinite(gpu) && gpu >= lo - slack && gpu <= hi + slack;
-  error.maxError[level] = std::max(error.maxError[level], std::isfinite(gpu) ? std::abs(gpu - ref) : INFINITY);
+  error.maxError[level][c] = std::max(error.maxError[level][c], std::isfinite(gpu) ? std::abs(gpu - ref) : INFINITY);
   if (!inside) {
     if (error.outside == 0)
       error.firstOutside = "level " + std::to_string(level) + " texel (" + std::to_string(x) + ", " + std::to_string(y) +
@@ -150,7 +150,7 @@ void checkPropagated(ChainError& error, size_t level, uint32_t x, uint32_t y, ui
 ChainError compareNormalChains(std::span<const reference::MipLevel> gpu, std::span<const reference::MipLevel> ref) {
   ChainError error;
   REQUIRE(sameShape(gpu, ref));
-  error.maxError.assign(ref.size(), 0.0f);
+  error.maxError.assign(ref.size(), {});
   for (size_t level = 0; level < ref.size(); ++level)
     for (uint32_t y = 0; y < ref[level].height; ++y)
       for (uint32_t x = 0; x < ref[level].width; ++x)
@@ -165,7 +165,7 @@ ChainError compareFactorChains(std::span<const reference::MipLevel> gpu, std::sp
                                float exponent) {
   ChainError error;
   REQUIRE(sameShape(gpu, refNormals));
-  error.maxError.assign(refNormals.size(), 0.0f);
+  error.maxError.assign(refNormals.size(), {});
   for (size_t level = 0; level < refNormals.size(); ++level)
     for (uint32_t y = 0; y < refNormals[level].height; ++y)
       for (uint32_t x = 0; x < refNormals[level].width; ++x) {
@@ -182,7 +182,7 @@ ChainError compareAlphaChains(std::span<const reference::MipLevel> gpu, std::spa
                               std::span<const reference::MipLevel> alphaSquaredChain, float baseAlpha) {
   ChainError error;
   REQUIRE(sameShape(gpu, refNormals));
-  error.maxError.assign(refNormals.size(), 0.0f);
+  error.maxError.assign(refNormals.size(), {});
   for (size_t level = 0; level < refNormals.size(); ++level)
     for (uint32_t y = 0; y < refNormals[level].height; ++y)
       for (uint32_t x = 0; x < refNormals[level].width; ++x) {

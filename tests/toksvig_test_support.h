@@ -5,6 +5,7 @@
 #include <glint/reference/toksvig_mips.h>
 #include <glint/toksvig_mip_generator.h>
 
+#include <array>
 #include <cstddef>
 #include <span>
 #include <string>
@@ -33,7 +34,7 @@ inline constexpr float kRelative = 1e-3f;
 inline constexpr float kLength = 2e-6f;
 
 struct ChainError {
-  std::vector<float> maxError;  // per level, the largest |gpu - reference| over texels and channels
+  std::vector<std::array<float, 4>> maxError;  // per level and channel, the largest |gpu - reference|
   size_t outside = 0;           // values outside the tolerance
   std::string firstOutside;     // where the first one was, for the test's message
 };

@@ -4,10 +4,13 @@
 
 #include <filesystem>
 #include <memory>
+#include <new>
+
+#include "image_input.h"
 
 namespace glint::io {
 
-namespace {
+namespace detail {
 
 Status fileError(ErrorCode code, const std::string& path, const std::string& problem) {
   return Status::error(code, "'" + path + "': " + problem);
@@ -19,8 +22,7 @@ std::string lastError(const OIIO::ImageInput* in) {
   return text.empty() ? "unknown OpenImageIO error" : text;
 }
 
-Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& path) {
-  const OIIO::ImageSpec& spec = in.spec();
+Status checkSpec(const OIIO::ImageSpec& spec, const std::string& path) {
   if (spec.width <= 0 || spec.height <= 0)
     return fileError(ErrorCode::invalidFile, path,
                      "zero size (" + std::to_string(spec.width) + " x " + std::to_string(spec.height) + ")");
@@ -31,6 +33,19 @@ Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& 
                          " per side, 2D only)");
   if (spec.nchannels <= 0 || spec.nchannels > 16)
     return fileError(ErrorCode::invalidFile, path, std::to_string(spec.nchannels) + " channels");
+  return {};
+}
+
+}  // namespace detail
+
+namespace {
+
+using detail::fileError;
+using detail::lastError;
+
+Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& path) {
+  const OIIO::ImageSpec& spec = in.spec();
+  if (Status status = detail::checkSpec(spec, path); !status) return status;
   FloatImage image;
   image.width = uint32_t(spec.width);
   image.height = uint32_t(spec.height);
@@ -41,15 +56,23 @@ Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& 
   return image;
 }
 
-Result<std::unique_ptr<OIIO::ImageInput>> open(const std::string& path) {
+}  // namespace
+
+Result<std::unique_ptr<OIIO::ImageInput>> detail::openImage(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return fileError(ErrorCode::ioError, path, "no such file");
   if (std::filesystem::is_directory(path, ec)) return fileError(ErrorCode::ioError, path, "is a directory");
   if (std::filesystem::file_size(path, ec) == 0) return fileError(ErrorCode::invalidFile, path, "empty file");
-  auto in = OIIO::ImageInput::open(path);
+  // Image files here are data (normals, roughness), not pictures: a fourth channel must come back as
+  // stored, not multiplied into the other three as OpenImageIO does by default for PNG.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) return fileError(ErrorCode::invalidFile, path, "not an image OpenImageIO can read: " + lastError(nullptr));
   return in;
 }
+
+namespace {
 
 std::vector<std::string> defaultNames(uint32_t channels) {
   if (channels == 1) return {"Y"};
@@ -86,16 +109,35 @@ bool isFloatFormat(const std::string& path) {
 
 }  // namespace
 
+namespace {
+Result<std::vector<FloatImage>> readAllSubimages(const std::string& path);
+}  // namespace
+
 Result<FloatImage> readImage(const std::string& path) {
-  auto in = open(path);
+  auto in = detail::openImage(path);
   if (!in) return in.status();
-  Result<FloatImage> image = readCurrentSubimage(*in.value(), path);
+  // A header may claim a size within the limits that memory still cannot hold.
+  Result<FloatImage> image = fileError(ErrorCode::outOfMemory, path, "too large to read into memory");
+  try {
+    image = readCurrentSubimage(*in.value(), path);
+  } catch (const std::bad_alloc&) {
+  }
   in.value()->close();
   return image;
 }
 
 Result<std::vector<FloatImage>> readSubimages(const std::string& path) {
-  auto in = open(path);
+  try {
+    return readAllSubimages(path);
+  } catch (const std::bad_alloc&) {
+    return fileError(ErrorCode::outOfMemory, path, "too large to read into memory");
+  }
+}
+
+namespace {
+
+Result<std::vector<FloatImage>> readAllSubimages(const std::string& path) {
+  auto in = detail::openImage(path);
   if (!in) return in.status();
   std::vector<FloatImage> images;
   for (int subimage = 0; in.value()->seek_subimage(subimage, 0); ++subimage) {
@@ -106,6 +148,8 @@ Result<std::vector<FloatImage>> readSubimages(const std::string& path) {
   in.value()->close();
   return images;
 }
+
+}  // namespace
 
 Status writeImage(const std::string& path, const FloatImage& image, std::span<const std::string> channelNames) {
   return writeSubimages(path, std::span(&image, 1), channelNames);
