@@ -60,3 +60,40 @@ add_test(NAME consumer.add_subdirectory
     -DGLINT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DMODE=add_subdirectory -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+
+# glint-bake mips on the real maps (GPU with validation, CPU reference, both GPU paths), and its errors:
+# one line on stderr and a non-zero exit. Outputs go to the build tree.
+if(TARGET glint-bake)
+  set(GLINT_BAKE_OUT ${CMAKE_CURRENT_BINARY_DIR}/output/bake)
+  set(GLINT_NORMALS ${PROJECT_SOURCE_DIR}/examples/data/normals)
+  file(MAKE_DIRECTORY ${GLINT_BAKE_OUT})
+  # glint_bake_test(<name> success|failure [OUTPUTS files...] ARGS args...)
+  function(glint_bake_test name expect)
+    cmake_parse_arguments(ARG "" "" "OUTPUTS;ARGS" ${ARGN})
+    list(JOIN ARG_ARGS "|" args)
+    list(JOIN ARG_OUTPUTS "|" outputs)
+    add_test(NAME tools.bake_mips.${name}
+      COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:glint-bake> "-DARGS=${args}" "-DOUTPUTS=${outputs}"
+              -DEXPECT=${expect} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool.cmake)
+    set_tests_properties(tools.bake_mips.${name} PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+  endfunction()
+  glint_bake_test(help success ARGS mips --help)
+  glint_bake_test(gpu success OUTPUTS ${GLINT_BAKE_OUT}/0001.exr ${GLINT_BAKE_OUT}/0001_alpha.exr
+    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out ${GLINT_BAKE_OUT}/0001.exr --exponent 64
+         --roughness ${GLINT_BAKE_OUT}/0001_alpha.exr --base-roughness 0.3 --validate)
+  glint_bake_test(gpu_per_level success OUTPUTS ${GLINT_BAKE_OUT}/0020.exr ${GLINT_BAKE_OUT}/0020_alpha.exr
+    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0020.png --out ${GLINT_BAKE_OUT}/0020.exr --path per-level
+         --green directx --no-renormalize --roughness ${GLINT_BAKE_OUT}/0020_alpha.exr
+         --roughness-map ${GLINT_NORMALS}/pmndrs_normals_0008.png --roughness-channel 2 --validate)
+  glint_bake_test(cpu success OUTPUTS ${GLINT_BAKE_OUT}/0007_cpu.exr ${GLINT_BAKE_OUT}/0007_cpu_alpha.exr
+    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0007.png --out ${GLINT_BAKE_OUT}/0007_cpu.exr --cpu --exponent 32
+         --roughness ${GLINT_BAKE_OUT}/0007_cpu_alpha.exr --base-roughness 0.5 --quiet)
+  glint_bake_test(missing_input failure ARGS mips ${GLINT_BAKE_OUT}/no_such_map.png --out ${GLINT_BAKE_OUT}/x.exr)
+  glint_bake_test(not_an_image failure ARGS mips ${GLINT_NORMALS}/README.md --out ${GLINT_BAKE_OUT}/x.exr)
+  glint_bake_test(bad_encoding failure ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out x.exr --encoding rgb9)
+  glint_bake_test(unsuited_encoding failure
+    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out ${GLINT_BAKE_OUT}/x.exr --encoding rg16)
+  glint_bake_test(roughness_without_base failure
+    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out ${GLINT_BAKE_OUT}/x.exr --roughness ${GLINT_BAKE_OUT}/r.exr)
+  glint_bake_test(no_subcommand failure ARGS --out x.exr)
+endif()

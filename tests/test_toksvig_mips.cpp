@@ -600,3 +600,55 @@ TEST_CASE("an engine image comes in and goes back in various states with synchro
   }
   detail::destroy(context.state(), image.value());
 }
+
+TEST_CASE("an engine image's other mip level and array layer can be the source", "[toksvig][gpu][sync]") {
+  test::GpuTest gpu;
+  Context& context = test::context();
+  // Level 1, layer 1 of a 2-level, 2-layer image holds the map; the rest holds something else.
+  const Size size{40, 24};
+  detail::ImageDesc imageDesc;
+  imageDesc.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  imageDesc.width = size.width * 2;
+  imageDesc.height = size.height * 2;
+  imageDesc.mipLevels = 2;
+  imageDesc.arrayLayers = 2;
+  imageDesc.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+  imageDesc.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
+  Result<detail::GpuImage> image = detail::createImage(context.state(), imageDesc);
+  GLINT_REQUIRE_OK(image);
+  const std::vector<float> normals = test::bumpyNormals(size.width, size.height, 8);
+  const std::vector<std::byte> pixels = test::encodeNormals(normals, NormalEncoding::rgba16Float);
+  const std::vector<std::byte> other = test::encodeNormals(test::bumpyNormals(size.width, size.height, 99), NormalEncoding::rgba16Float);
+  for (uint32_t layer = 0; layer < 2; ++layer) {
+    ImageRegion region{image->image, imageDesc.format, size.width, size.height, 1, layer};
+    GLINT_REQUIRE_OK(test::device().writeImage(region, layer == 1 ? pixels : other, kSampledByCompute));
+  }
+  {
+    ToksvigMipGeneratorDesc desc = hostDesc(size.width, size.height, NormalEncoding::rgba16Float, MipPath::singlePass);
+    desc.source = MipSource::engineImage;
+    desc.sourceImage = {image->image, imageDesc.format, imageDesc.usage, size.width, size.height, 1, 1};
+    Result<ToksvigMipGenerator> generator = ToksvigMipGenerator::create(context, desc);
+    GLINT_REQUIRE_OK(generator);
+    Status recorded;
+    GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) {
+      ToksvigMipRecordDesc record;
+      record.sourceBefore = kSampledByCompute;
+      record.sourceAfter = kSampledByVertexAndFragment;
+      record.outputsAfter = kTransferSource;
+      recorded = generator->record(cmd, record);
+    }));
+    GLINT_REQUIRE_OK(recorded);
+    Result<std::vector<reference::MipLevel>> ref =
+        reference::toksvigMipChain(NormalMapPixels{size.width, size.height, pixels}, desc.decoding);
+    GLINT_REQUIRE_OK(ref);
+    const test::ChainError error = test::compareNormalChains(test::readChain(generator->normalMips(), 4, kTransferSource), *ref);
+    INFO(error.firstOutside);
+    CHECK(error.outside == 0);
+    // Only level 1, layer 1 changed state: layer 0 is still where the upload left it.
+    ImageRegion untouched{image->image, imageDesc.format, size.width, size.height, 1, 0, kSampledByCompute};
+    Result<std::vector<std::byte>> bytes = test::device().readImage(untouched);
+    GLINT_REQUIRE_OK(bytes);
+    CHECK(std::memcmp(bytes->data(), other.data(), other.size()) == 0);
+  }
+  detail::destroy(context.state(), image.value());
+}

@@ -1,0 +1,347 @@
+// glint-bake mips IN --out OUT.exr: the Toksvig mip chain of a normal map (glint/toksvig_mip_generator.h),
+// baked on the GPU (glint::HeadlessDevice; lavapipe by default) or with the CPU reference (--cpu).
+//
+// OUT.exr holds one subimage per level, largest first. Channels R, G, B: the average normal Na (not
+// renormalized); A: 1 - |Na| (so |Na| = 1 - A; see glint/reference/toksvig_mips.h for why the shortening
+// and not the length). With --exponent S two more channels, toksvig.ft and toksvig.fts: the Toksvig factor
+// ft and the filtered exponent ft * S. With --roughness R.exr, R.exr gets the GGX alpha' chain in channel Y
+// (alpha'^2 = alpha^2 + 2 sigma2, alpha = perceptual roughness squared), from --base-roughness or from
+// --roughness-map.
+#include <glint/headless.h>
+#include <glint/io.h>
+#include <glint/reference.h>
+#include <glint/toksvig_mip_generator.h>
+
+#include <glm/gtc/packing.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bake_commands.h"
+
+namespace glint::bake {
+
+namespace {
+
+struct MipsOptions {
+  std::string input;
+  std::string output;
+  std::string encoding = "auto";
+  std::string green = "opengl";
+  bool noRenormalize = false;
+  float exponent = 0.0f;
+  std::string roughnessOutput;
+  float baseRoughness = -1.0f;  // < 0: not given
+  std::string roughnessMap;
+  std::string roughnessUnit = "perceptual";
+  uint32_t roughnessChannel = 0;
+  bool cpu = false;
+  std::string path = "single-pass";
+  std::string device;
+  bool validate = false;
+  uint32_t timeRuns = 0;
+  bool quiet = false;
+};
+
+// A failure: one line on stderr, exit code 1.
+struct Failure {
+  std::string message;
+};
+
+struct Chains {
+  std::vector<reference::MipLevel> normals, factor, alpha;
+  std::string where;  // "the CPU reference" or the device's name
+};
+
+// Each step of the bake as it finishes (reading, baking, writing), so long work shows where it is.
+void progress(const MipsOptions& options, const std::string& line) {
+  if (!options.quiet) std::printf("glint-bake mips: %s\n", line.c_str());
+  std::fflush(stdout);
+}
+
+std::optional<NormalEncoding> encodingFromName(const std::string& name) {
+  static const std::map<std::string, NormalEncoding> names = {
+      {"rgb8", NormalEncoding::rgb8Unorm},      {"rg8", NormalEncoding::rg8Unorm},
+      {"rg16", NormalEncoding::rg16Unorm},      {"rgb16", NormalEncoding::rgba16Unorm},
+      {"rgba16f", NormalEncoding::rgba16Float}, {"rgba32f", NormalEncoding::rgba32Float}};
+  const auto found = names.find(name);
+  if (found == names.end()) return std::nullopt;  // "auto"
+  return found->second;
+}
+
+template <class T>
+T orFail(Result<T>&& result) {
+  if (!result) throw Failure{result.message()};
+  return std::move(result).value();
+}
+
+void orFail(const Status& status) {
+  if (!status) throw Failure{status.message()};
+}
+
+// The roughness values of the map's chosen channel, checked against the normal map's size.
+std::vector<float> readRoughness(const MipsOptions& options, const io::NormalMapFile& normals) {
+  io::FloatImage map = orFail(io::readImage(options.roughnessMap));
+  if (map.width != normals.width || map.height != normals.height)
+    throw Failure{"'" + options.roughnessMap + "' is " + std::to_string(map.width) + " x " + std::to_string(map.height) +
+                  ", the normal map is " + std::to_string(normals.width) + " x " + std::to_string(normals.height)};
+  if (options.roughnessChannel >= map.channels)
+    throw Failure{"--roughness-channel " + std::to_string(options.roughnessChannel) + ": '" + options.roughnessMap +
+                  "' has " + std::to_string(map.channels) + " channel(s)"};
+  std::vector<float> roughness(size_t(map.width) * map.height);
+  for (size_t i = 0; i < roughness.size(); ++i) roughness[i] = map.pixels[i * map.channels + options.roughnessChannel];
+  return roughness;
+}
+
+RoughnessUnit roughnessUnit(const MipsOptions& options) {
+  return options.roughnessUnit == "alpha" ? RoughnessUnit::alpha : RoughnessUnit::perceptual;
+}
+
+Chains bakeOnCpu(const MipsOptions& options, const io::NormalMapFile& map, const NormalDecoding& decoding,
+                 const std::vector<float>& roughness) {
+  Chains chains;
+  chains.where = "the CPU reference";
+  chains.normals = orFail(reference::toksvigMipChain(map.pixels(), decoding));
+  progress(options, std::to_string(chains.normals.size()) + " levels baked on " + chains.where);
+  if (options.exponent > 0.0f) chains.factor = reference::toksvigFactorMaps(chains.normals, options.exponent);
+  if (!roughness.empty()) {
+    const auto alphaSquared = reference::boxMipChain(map.width, map.height, 1,
+                                                     reference::alphaSquaredFromRoughness(roughness, roughnessUnit(options)));
+    chains.alpha = reference::ggxAlphaMaps(chains.normals, alphaSquared);
+  } else if (!options.roughnessOutput.empty()) {
+    chains.alpha = reference::ggxAlphaMaps(chains.normals, options.baseRoughness);
+  }
+  return chains;
+}
+
+// Every level of an fp16 output chain, as floats.
+std::vector<reference::MipLevel> readChain(HeadlessDevice& device, const MipChainImage& chain, uint32_t channels) {
+  std::vector<reference::MipLevel> levels;
+  for (uint32_t level = 0; level < chain.mipLevels; ++level) {
+    ImageRegion region;
+    region.image = chain.image;
+    region.format = chain.format;
+    region.width = reference::mipSize(chain.width, level);
+    region.height = reference::mipSize(chain.height, level);
+    region.mipLevel = level;
+    region.state = kTransferSource;
+    const std::vector<std::byte> bytes = orFail(device.readImage(region));
+    reference::MipLevel out{region.width, region.height, channels, std::vector<float>(bytes.size() / 2)};
+    for (size_t i = 0; i < out.texels.size(); ++i) {
+      uint16_t half;
+      std::memcpy(&half, bytes.data() + 2 * i, 2);
+      out.texels[i] = glm::unpackHalf1x16(half);
+    }
+    levels.push_back(std::move(out));
+  }
+  return levels;
+}
+
+// GPU timestamps around `runs` records of the chain (the texels uploaded once before), and the CPU
+// reference on the same input, medians printed side by side.
+void timeChain(const MipsOptions& options, HeadlessDevice& device, ToksvigMipGenerator& generator,
+               const io::NormalMapFile& map, const NormalDecoding& decoding) {
+  if (device.timestampPeriodNs() <= 0) throw Failure{"--time: the device's queue has no timestamps"};
+  auto load = [&](const char* name) {
+    PFN_vkVoidFunction function = device.getDeviceProcAddr()(device.device(), name);
+    if (function == nullptr) throw Failure{std::string("--time: the device has no ") + name};
+    return function;
+  };
+  const auto createQueryPool = reinterpret_cast<PFN_vkCreateQueryPool>(load("vkCreateQueryPool"));
+  const auto destroyQueryPool = reinterpret_cast<PFN_vkDestroyQueryPool>(load("vkDestroyQueryPool"));
+  const auto resetQueryPool = reinterpret_cast<PFN_vkCmdResetQueryPool>(load("vkCmdResetQueryPool"));
+  const auto writeTimestamp = reinterpret_cast<PFN_vkCmdWriteTimestamp2>(load("vkCmdWriteTimestamp2"));
+  const auto getResults = reinterpret_cast<PFN_vkGetQueryPoolResults>(load("vkGetQueryPoolResults"));
+  VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+  info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+  info.queryCount = 2;
+  VkQueryPool pool = VK_NULL_HANDLE;
+  if (createQueryPool(device.device(), &info, nullptr, &pool) != VK_SUCCESS) throw Failure{"--time: vkCreateQueryPool failed"};
+
+  std::vector<double> gpuMs, cpuMs;
+  for (uint32_t run = 0; run < options.timeRuns; ++run) {
+    Status recorded;
+    const Status submitted = device.submit([&](VkCommandBuffer cmd) {
+      resetQueryPool(cmd, pool, 0, 2);
+      writeTimestamp(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool, 0);
+      ToksvigMipRecordDesc record;  // no texels: the ones uploaded for the bake
+      record.outputsAfter = kTransferSource;
+      recorded = generator.record(cmd, record);
+      writeTimestamp(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool, 1);
+    });
+    orFail(recorded);
+    orFail(submitted);
+    uint64_t stamps[2] = {};
+    getResults(device.device(), pool, 0, 2, sizeof stamps, stamps, sizeof(uint64_t),
+               VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
+    gpuMs.push_back(double(stamps[1] - stamps[0]) * device.timestampPeriodNs() * 1e-6);
+    const auto start = std::chrono::steady_clock::now();
+    orFail(reference::toksvigMipChain(map.pixels(), decoding));
+    cpuMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  destroyQueryPool(device.device(), pool, nullptr);
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  const char* threads = std::getenv("LP_NUM_THREADS");
+  std::printf("glint-bake mips: chain of %u x %u %s, median of %u runs: GPU %.2f ms (%s%s%s), CPU reference %.2f ms\n",
+              map.width, map.height, toString(map.encoding), options.timeRuns, median(gpuMs), device.deviceName().c_str(),
+              threads != nullptr ? ", LP_NUM_THREADS=" : "", threads != nullptr ? threads : "", median(cpuMs));
+}
+
+Chains bakeOnGpu(const MipsOptions& options, const io::NormalMapFile& map, const NormalDecoding& decoding,
+                 const std::vector<float>& roughness) {
+  HeadlessDesc deviceDesc;
+  deviceDesc.device = options.device;
+  deviceDesc.validation = options.validate;
+  deviceDesc.graphics = false;
+  HeadlessDevice device = orFail(HeadlessDevice::create(deviceDesc));
+
+  ToksvigMipGeneratorDesc desc;
+  desc.width = map.width;
+  desc.height = map.height;
+  desc.decoding = decoding;
+  desc.exponent = options.exponent;
+  desc.path = options.path == "per-level" ? MipPath::perLevel : MipPath::singlePass;
+  if (!roughness.empty()) {
+    desc.roughness = RoughnessSource::host;
+    desc.roughnessUnit = roughnessUnit(options);
+  } else if (!options.roughnessOutput.empty()) {
+    desc.roughness = RoughnessSource::constant;
+    desc.baseAlpha = options.baseRoughness;
+  }
+  ToksvigMipGenerator generator = orFail(ToksvigMipGenerator::create(device.context(), desc));
+  Status recorded;
+  const Status submitted = device.submit([&](VkCommandBuffer cmd) {
+    ToksvigMipRecordDesc record;
+    record.hostPixels = map.bytes;
+    record.hostRoughness = roughness;
+    record.outputsAfter = kTransferSource;
+    recorded = generator.record(cmd, record);
+  });
+  orFail(recorded);
+  orFail(submitted);
+
+  Chains chains;
+  chains.where = device.deviceName();
+  chains.normals = readChain(device, generator.normalMips(), 4);
+  if (options.exponent > 0.0f) chains.factor = readChain(device, generator.toksvigFactorMips(), 2);
+  if (desc.roughness != RoughnessSource::none) chains.alpha = readChain(device, generator.ggxAlphaMips(), 1);
+  progress(options, std::to_string(chains.normals.size()) + " levels baked on " + chains.where);
+  if (options.timeRuns > 0) timeChain(options, device, generator, map, decoding);
+  if (const uint32_t messages = device.validationMessageCount(); messages > 0)
+    throw Failure{std::to_string(messages) + " validation message(s), the last: " + device.lastValidationMessage()};
+  return chains;
+}
+
+std::vector<io::FloatImage> toImages(const Chains& chains) {
+  std::vector<io::FloatImage> images;
+  for (size_t level = 0; level < chains.normals.size(); ++level) {
+    const reference::MipLevel& normals = chains.normals[level];
+    const bool factor = !chains.factor.empty();
+    const uint32_t channels = factor ? 6 : 4;
+    io::FloatImage image{normals.width, normals.height, channels, std::vector<float>(size_t(normals.width) * normals.height * channels)};
+    for (size_t i = 0; i < size_t(normals.width) * normals.height; ++i) {
+      for (uint32_t c = 0; c < 4; ++c) image.pixels[i * channels + c] = normals.texels[i * 4 + c];
+      if (factor)
+        for (uint32_t c = 0; c < 2; ++c) image.pixels[i * channels + 4 + c] = chains.factor[level].texels[i * 2 + c];
+    }
+    images.push_back(std::move(image));
+  }
+  return images;
+}
+
+int runMips(const MipsOptions& options) {
+  try {
+    if (!options.roughnessOutput.empty() && (options.baseRoughness >= 0.0f) == !options.roughnessMap.empty())
+      throw Failure{"--roughness needs one of --base-roughness and --roughness-map"};
+    if (options.roughnessOutput.empty() && (options.baseRoughness >= 0.0f || !options.roughnessMap.empty()))
+      throw Failure{"--base-roughness and --roughness-map need --roughness OUT.exr to write to"};
+    if (options.cpu && options.timeRuns > 0) throw Failure{"--time measures the GPU chain: drop --cpu"};
+
+    NormalDecoding decoding;
+    const io::NormalMapFile map = orFail(io::readNormalMap(options.input, encodingFromName(options.encoding)));
+    decoding.encoding = map.encoding;
+    decoding.green = options.green == "directx" ? GreenConvention::directX : GreenConvention::openGL;
+    decoding.renormalize = !options.noRenormalize;
+    progress(options, "'" + options.input + "': " + std::to_string(map.width) + " x " + std::to_string(map.height) +
+                          ", " + std::to_string(map.fileChannels) + "-channel " + map.fileType + ", read as " +
+                          toString(map.encoding));
+    const std::vector<float> roughness = options.roughnessMap.empty() ? std::vector<float>{} : readRoughness(options, map);
+
+    const Chains chains = options.cpu ? bakeOnCpu(options, map, decoding, roughness) : bakeOnGpu(options, map, decoding, roughness);
+
+    std::vector<std::string> names = {"R", "G", "B", "A"};
+    if (!chains.factor.empty()) {
+      names.push_back("toksvig.ft");
+      names.push_back("toksvig.fts");
+    }
+    orFail(io::writeSubimages(options.output, toImages(chains), names));
+    progress(options, "wrote '" + options.output + "'");
+    if (!chains.alpha.empty()) {
+      std::vector<io::FloatImage> alpha;
+      for (const reference::MipLevel& level : chains.alpha) alpha.push_back({level.width, level.height, 1, level.texels});
+      orFail(io::writeSubimages(options.roughnessOutput, alpha));
+      progress(options, "wrote '" + options.roughnessOutput + "' (GGX alpha' in Y)");
+    }
+    return 0;
+  } catch (const Failure& failure) {
+    std::fprintf(stderr, "glint-bake mips: %s\n", failure.message.c_str());
+    return 1;
+  }
+}
+
+}  // namespace
+
+void addMipsCommand(CLI::App& app, int& exitCode) {
+  auto options = std::make_shared<MipsOptions>();
+  CLI::App* mips = app.add_subcommand(
+      "mips",
+      "Bakes a normal map's Toksvig mip chain: one EXR subimage per level, R, G, B = the average normal (not "
+      "renormalized), A = 1 - its length. --exponent adds channels toksvig.ft and toksvig.fts (ft and ft * S); "
+      "--roughness writes the GGX alpha' chain (channel Y) to a second file.");
+  mips->add_option("input", options->input, "normal map (PNG, TGA, JPEG, TIFF, EXR, ...)")->required();
+  mips->add_option("--out", options->output, "the chain, an .exr (or .tif) file")->required();
+  mips->add_option("--encoding", options->encoding,
+                   "how the file holds normals: rgb8 (8-bit RGB or RGBA, 2c/255 - 1), rg8 or rg16 (x, y; z "
+                   "reconstructed), rgb16 (16-bit RGB or RGBA), rgba16f or rgba32f (signed x, y, z), auto (from the "
+                   "file's type and channels)")
+      ->check(CLI::IsMember({"auto", "rgb8", "rg8", "rg16", "rgb16", "rgba16f", "rgba32f"}))
+      ->capture_default_str();
+  mips->add_option("--green", options->green, "green convention: opengl (+y up) or directx (+y down, negated on read)")
+      ->check(CLI::IsMember({"opengl", "directx"}))
+      ->capture_default_str();
+  mips->add_flag("--no-renormalize", options->noRenormalize, "average the base normals as decoded, not renormalized");
+  mips->add_option("--exponent", options->exponent, "Blinn-Phong exponent S: adds ft and ft * S per level")
+      ->check(CLI::Range(1e-6f, 65504.0f));
+  mips->add_option("--roughness", options->roughnessOutput, "also write the GGX alpha' chain to this .exr");
+  mips->add_option("--base-roughness", options->baseRoughness, "with --roughness: one GGX alpha for the whole map")
+      ->check(CLI::Range(0.0f, 1.0f));
+  mips->add_option("--roughness-map", options->roughnessMap,
+                   "with --roughness: a roughness map of the normal map's size (its alpha^2 is averaged per level)");
+  mips->add_option("--roughness-unit", options->roughnessUnit, "what the roughness map holds: perceptual or alpha")
+      ->check(CLI::IsMember({"perceptual", "alpha"}))
+      ->capture_default_str();
+  mips->add_option("--roughness-channel", options->roughnessChannel, "the roughness map's channel (glTF: 1)")
+      ->check(CLI::Range(0u, 3u))
+      ->capture_default_str();
+  mips->add_flag("--cpu", options->cpu, "bake with the CPU reference instead of the GPU");
+  mips->add_option("--path", options->path, "GPU algorithm: single-pass or per-level (the same result)")
+      ->check(CLI::IsMember({"single-pass", "per-level"}))
+      ->capture_default_str();
+  mips->add_option("--device", options->device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  mips->add_flag("--validate", options->validate, "run with the Khronos validation layer; any message fails");
+  mips->add_option("--time", options->timeRuns, "also time N more runs of the GPU chain beside the CPU reference");
+  mips->add_flag("--quiet", options->quiet, "print nothing but errors");
+  mips->callback([options, &exitCode] { exitCode = runMips(*options); });
+}
+
+}  // namespace glint::bake
