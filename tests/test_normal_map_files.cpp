@@ -102,6 +102,18 @@ TEST_CASE("the file's type and channels pick the encoding, and 16 bits stay 16 b
     REQUIRE(asRg.ok());
     CHECK(values<uint8_t>(*asRg)[2] == rgba[4]);
   }
+  SECTION("JPEG and TGA") {
+    std::vector<uint8_t> rgb(w * h * 3, 128);
+    for (const char* name : {"rgb8.jpg", "rgb8.tga"}) {
+      INFO(name);
+      writeFile(kOutput + name, w, h, 3, OIIO::TypeDesc::UINT8, rgb);
+      Result<io::NormalMapFile> map = io::readNormalMap(kOutput + name);
+      REQUIRE(map.ok());
+      CHECK(map->encoding == NormalEncoding::rgb8Unorm);
+      CHECK(map->width == uint32_t(w));
+      CHECK(map->bytes.size() == rgb.size());
+    }
+  }
   SECTION("16-bit PNG and TIFF") {
     std::vector<uint16_t> rgb(w * h * 3);
     for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint16_t(12345 + 1001 * i);  // not multiples of 257
