@@ -4,6 +4,7 @@
 #include <glm/gtc/packing.hpp>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -43,6 +44,16 @@ namespace {
 
 double unorm(uint32_t code, double maximum) { return 2.0 * (double(code) / maximum) - 1.0; }
 
+// 2c/255 - 1 for every 8-bit code, so an 8-bit map decodes without a division per channel.
+const double* unorm8Table() {
+  static const auto table = [] {
+    std::array<double, 256> values{};
+    for (uint32_t c = 0; c < 256; ++c) values[c] = unorm(c, 255.0);
+    return values;
+  }();
+  return table.data();
+}
+
 template <class T>
 T load(const std::byte* at) {
   T value;
@@ -56,10 +67,10 @@ void decodeTexel(NormalEncoding encoding, const std::byte* texel, double n[3]) {
   switch (encoding) {
     case NormalEncoding::rgba8Unorm:
     case NormalEncoding::rgb8Unorm:
-      for (int c = 0; c < 3; ++c) n[c] = unorm(load<uint8_t>(texel + c), 255.0);
+      for (int c = 0; c < 3; ++c) n[c] = unorm8Table()[load<uint8_t>(texel + c)];
       return;
     case NormalEncoding::rg8Unorm:
-      for (int c = 0; c < 2; ++c) n[c] = unorm(load<uint8_t>(texel + c), 255.0);
+      for (int c = 0; c < 2; ++c) n[c] = unorm8Table()[load<uint8_t>(texel + c)];
       break;
     case NormalEncoding::rg16Unorm:
       for (int c = 0; c < 2; ++c) n[c] = unorm(load<uint16_t>(texel + 2 * c), 65535.0);
@@ -90,14 +101,20 @@ void forEachLevelSum(uint32_t width, uint32_t height, uint32_t channels, std::sp
     parent.assign(size_t(w) * h * channels, 0.0);
     // A child (x, y) belongs to parent (min(x / 2, w - 1), min(y / 2, h - 1)): the last parent of an
     // odd-sized axis also takes the odd child.
-    for (uint32_t y = 0; y < childHeight; ++y) {
-      const uint32_t py = std::min(y >> 1, h - 1);
-      for (uint32_t x = 0; x < childWidth; ++x) {
-        const uint32_t px = std::min(x >> 1, w - 1);
-        const size_t from = (size_t(y) * childWidth + x) * channels;
-        double* to = &parent[(size_t(py) * w + px) * channels];
-        for (uint32_t c = 0; c < channels; ++c) to[c] += level == 1 ? double(base[from + c]) : child[from + c];
+    auto accumulate = [&](const auto* from) {
+      for (uint32_t y = 0; y < childHeight; ++y) {
+        double* row = &parent[size_t(std::min(y >> 1, h - 1)) * w * channels];
+        const auto* in = from + size_t(y) * childWidth * channels;
+        for (uint32_t x = 0; x < childWidth; ++x) {
+          double* to = row + size_t(std::min(x >> 1, w - 1)) * channels;
+          for (uint32_t c = 0; c < channels; ++c) to[c] += double(in[size_t(x) * channels + c]);
+        }
       }
+    };
+    if (level == 1) {
+      accumulate(base.data());
+    } else {
+      accumulate(child.data());
     }
     visit(level, w, h, parent);
     std::swap(child, parent);
@@ -144,7 +161,8 @@ Result<std::vector<float>> decodeNormalMap(const NormalMapPixels& pixels, const 
     if (!std::isfinite(length) || length == 0.0) {
       n[0] = n[1] = n[2] = 0.0;
     } else if (decoding.renormalize) {
-      for (double& c : n) c /= length;
+      const double inverse = 1.0 / length;
+      for (double& c : n) c *= inverse;
     }
     for (int c = 0; c < 3; ++c) normals[i * 3 + c] = float(n[c]);
   }
