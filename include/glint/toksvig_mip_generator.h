@@ -71,7 +71,8 @@ enum class RoughnessSource : uint32_t {
 // The two GPU algorithms; both give the same chain. singlePass is one dispatch for the whole chain
 // (each workgroup reduces a 64 x 64 tile to level 6; the last workgroup to finish, found with an atomic
 // counter in a scratch buffer, completes the edges and the levels above). perLevel is one dispatch per
-// level with an fp32 copy of every level. On lavapipe singlePass is the faster (README has numbers).
+// level with an fp32 copy of every level. On lavapipe the single pass takes about half the time of the
+// per-level path (a 2048 x 2048 map: README.md has the figures).
 enum class MipPath : uint32_t { singlePass, perLevel };
 
 struct ToksvigMipGeneratorDesc {
