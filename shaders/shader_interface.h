@@ -23,7 +23,7 @@ struct SelfTestConstants {
 };
 
 // ---- Toksvig mip generator (toksvig_mips_*.comp) ----
-GLINT_CONST uint kToksvigMipGroupSize = 16;  // workgroups are 16 x 16 invocations
+GLINT_CONST uint kToksvigMipGroupSize = 16;  // the per-level path's workgroups: 16 x 16 invocations
 GLINT_CONST uint kToksvigMipMaxLevels = 16;  // a 32768 x 32768 chain; every per-level array has this many views
 // Single pass: a workgroup reduces a tile of 2^6 x 2^6 base texels (4 x 4 per invocation) down to level 6.
 GLINT_CONST uint kToksvigMipTileLevels = 6;

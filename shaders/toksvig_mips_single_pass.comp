@@ -29,9 +29,9 @@ layout(binding = 5, std430) coherent buffer Scratch {
 } scratch;
 
 // Each invocation reduces kBlocks x kBlocks blocks of 4 x 4 base texels on its own; the workgroup is
-// 64 / (4 kBlocks) invocations a side. 1 suits GPUs (256 invocations, 16 per tile texel of level 2);
-// 4 suits CPU devices such as lavapipe, where every workgroup barrier switches between all the
-// workgroup's subgroups and so costs in proportion to the invocations (16 here, 3 barriers).
+// 64 / (4 kBlocks) invocations a side. 1 suits GPUs (256 invocations); on CPU devices such as lavapipe
+// every workgroup barrier resumes each of the workgroup's subgroups in turn, so fewer invocations and
+// barriers pay: 2 (64 invocations, 3 barriers) measured fastest there.
 layout(constant_id = 3) const uint kBlocks = 1u;
 layout(constant_id = 4) const uint kSide = 16u;  // 64 / (4 kBlocks), the workgroup size
 layout(local_size_x_id = 4, local_size_y_id = 4) in;
