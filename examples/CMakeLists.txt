@@ -51,12 +51,11 @@ else()
   message(STATUS "glint-water-viewer not built: needs GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)")
 endif()
 
-# glint-bake: offline baking, one subcommand per file.
-add_executable(glint-bake glint_bake.cpp bake_lut.cpp)
-target_link_libraries(glint-bake PRIVATE glint::glint glint::io CLI11::CLI11)
-
+# glint-bake: offline baking, one subcommand per file (bake_<name>.cpp) registered in glint_bake.cpp.
 # glint-wave: the simulation headless, from an EXR to an EXR.
 if(TARGET glint::io)
+  add_executable(glint-bake glint_bake.cpp bake_mips.cpp bake_lut.cpp)
+  target_link_libraries(glint-bake PRIVATE glint::glint glint::io CLI11::CLI11)
   add_executable(glint-wave glint_wave.cpp)
   target_link_libraries(glint-wave PRIVATE glint::glint glint::io CLI11::CLI11)
 endif()

@@ -186,7 +186,9 @@ void runLut(const LutOptions& options) {
 
 }  // namespace
 
-void addLutCommand(CLI::App& app) {
+namespace glint::bake {
+
+void addLutCommand(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<LutOptions>();
   CLI::App* lut = app.add_subcommand(
       "lut", "Bake the Toksvig specular lookup table (one subimage per exponent) and print its lookup error.");
@@ -202,5 +204,14 @@ void addLutCommand(CLI::App& app) {
   lut->add_option("--out", options->out, "output file with one subimage per exponent (.exr or .tif)")->required();
   lut->add_option("--device", options->device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
   lut->add_flag("--validate", options->validation, "enable the Khronos validation layer");
-  lut->callback([options] { runLut(*options); });
+  // runLut's fail() has printed its one line; the exit code is what is left to report.
+  lut->callback([options, &exitCode] {
+    try {
+      runLut(*options);
+    } catch (const CLI::RuntimeError& failed) {
+      exitCode = failed.get_exit_code();
+    }
+  });
 }
+
+}  // namespace glint::bake

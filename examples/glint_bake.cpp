@@ -1,23 +1,20 @@
-// glint-bake: bakes glint's tables and maps offline, on the headless device (lavapipe by default).
-// A thin dispatcher: each subcommand lives in its own file (bake_commands.h).
-#include <CLI/CLI.hpp>
-
+// glint-bake: offline baking for asset pipelines. Each subcommand lives in its own bake_<name>.cpp and
+// registers itself here; this file only dispatches.
 #include <cstdio>
+#include <string>
 
 #include "bake_commands.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"glint-bake: bakes glint's tables and maps offline (GLINT_DEVICE picks the device)."};
+  CLI::App app{"glint-bake: bakes glint's textures offline (run a subcommand with --help for its options)."};
   app.require_subcommand(1);
-  addLutCommand(app);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::RuntimeError& e) {
-    return e.get_exit_code();  // a subcommand failed and has said why
-  } catch (const CLI::ParseError& e) {
-    if (e.get_exit_code() == 0) return app.exit(e);  // --help
-    std::fprintf(stderr, "glint-bake: %s (see --help)\n", e.what());
-    return e.get_exit_code();
-  }
-  return 0;
+  // One line on bad input, as every glint tool does.
+  app.failure_message([](const CLI::App*, const CLI::Error& error) {
+    return std::string("glint-bake: ") + error.what() + " (see --help)\n";
+  });
+  int exitCode = 0;
+  glint::bake::addMipsCommand(app, exitCode);
+  glint::bake::addLutCommand(app, exitCode);
+  CLI11_PARSE(app, argc, argv);
+  return exitCode;
 }
