@@ -60,3 +60,11 @@ if(TARGET glint::io)
   add_executable(glint-wave glint_wave.cpp)
   target_link_libraries(glint-wave PRIVATE glint::glint glint::io CLI11::CLI11)
 endif()
+
+# glint-toksvig-compare: renormalized mips against Toksvig (float64 and glint's GPU path), against the ground truth.
+if(TARGET glint::io)
+  add_executable(glint-toksvig-compare glint_toksvig_compare.cpp)
+  target_link_libraries(glint-toksvig-compare PRIVATE glint::glint glint::io CLI11::CLI11)
+  target_compile_definitions(glint-toksvig-compare PRIVATE
+    GLINT_DEFAULT_NORMAL_MAP="${CMAKE_CURRENT_SOURCE_DIR}/data/normals/pmndrs_normals_0001.png")
+endif()
