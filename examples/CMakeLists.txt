@@ -63,8 +63,15 @@ endif()
 
 # glint-toksvig-compare: renormalized mips against Toksvig (float64 and glint's GPU path), against the ground truth.
 if(TARGET glint::io)
+  glint_embed_shaders(
+    TARGET toksvig_compare_shaders
+    NAMESPACE glint::spirv
+    INCLUDE_DIRS ${PROJECT_SOURCE_DIR}/shaders/include
+    SOURCES toksvig_compare/toksvig_compare_render.comp
+  )
   add_executable(glint-toksvig-compare glint_toksvig_compare.cpp)
-  target_link_libraries(glint-toksvig-compare PRIVATE glint::glint glint::io CLI11::CLI11)
+  # pond: its GpuObjects and image barrier, the example side's one way of making Vulkan objects.
+  target_link_libraries(glint-toksvig-compare PRIVATE glint::glint glint::io CLI11::CLI11 pond toksvig_compare_shaders)
   target_compile_definitions(glint-toksvig-compare PRIVATE
     GLINT_DEFAULT_NORMAL_MAP="${CMAKE_CURRENT_SOURCE_DIR}/data/normals/pmndrs_normals_0001.png")
 endif()

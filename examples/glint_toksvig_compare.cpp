@@ -24,6 +24,8 @@
 #include <glint/toksvig_mip_generator.h>
 
 #include <CLI/CLI.hpp>
+#include <glint_shaders/toksvig_compare_render_comp.spv.h>
+#include <water/gpu_objects.h>
 
 #include <algorithm>
 #include <array>
@@ -51,7 +53,20 @@ struct Options {
   bool directX = false;
   double maxGainLoss = -1;
   uint32_t minLevel = 1;
+  std::string png;
+  uint32_t panelWidth = 480;
+  uint32_t panelHeight = 270;
+  uint32_t gtSide = 16;
+  float imageExponent = 128;
+  float tilesPerUnit = 1.0f;
 };
+
+// The render shader's push constants (toksvig_compare_render.comp).
+struct RenderPush {
+  int32_t panelWidth, panelHeight, gtSide, lutLayer;
+  float exponent, tilesPerUnit, cameraHeight, pitch, tanHalfFov, sunElevation, sunAzimuth, exposure;
+};
+static_assert(sizeof(RenderPush) == 48);
 
 constexpr std::array<float, 3> kExponents = {16.0f, 40.0f, 128.0f};
 
@@ -143,6 +158,180 @@ std::vector<float> readHalfs(glint::HeadlessDevice& device, const glint::ImageRe
     out[i] = glint::reference::halfBitsToFloat(half);
   }
   return out;
+}
+
+void check(VkResult result, const char* what) {
+  if (result != VK_SUCCESS) fail(std::string(what) + " failed: VkResult " + std::to_string(result));
+}
+
+void imageBarrier(VkCommandBuffer cmd, VkImage image, const glint::ImageState& from, const glint::ImageState& to,
+                  uint32_t layerCount = 1) {
+  pond::imageBarrier(cmd, image, VK_IMAGE_ASPECT_COLOR_BIT, from.layout, to.layout, from.stages, from.access, to.stages,
+                     to.access, layerCount);
+}
+
+// The before/after image (read the shader's header): four panels, written as one PNG. Prints each panel's
+// RMSE against the ground-truth panel (8-bit values) over the pixels that show the plane's far half.
+void renderImage(const Options& options, glint::HeadlessDevice& device, glint::ToksvigMipGenerator& generator,
+                 const glint::SpecularLutBaker& lut, uint32_t lutLayer) {
+  const VkDevice vkDevice = device.device();
+  pond::GpuObjects objects(device.physicalDevice(), vkDevice);
+  const uint32_t width = 4 * options.panelWidth, height = options.panelHeight;
+  pond::GpuImage target = objects.createImage(VK_FORMAT_R8G8B8A8_UNORM, {width, height},
+                                              VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+  VkSamplerCreateInfo samplerInfo{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  samplerInfo.magFilter = VK_FILTER_LINEAR;
+  samplerInfo.minFilter = VK_FILTER_LINEAR;
+  samplerInfo.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  samplerInfo.addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  samplerInfo.addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  samplerInfo.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  samplerInfo.maxLod = VK_LOD_CLAMP_NONE;
+  VkSampler sampler = VK_NULL_HANDLE;
+  check(vkCreateSampler(vkDevice, &samplerInfo, nullptr, &sampler), "vkCreateSampler");
+
+  std::array<VkDescriptorSetLayoutBinding, 3> bindings{};
+  for (uint32_t i = 0; i < 3; ++i) {
+    bindings[i].binding = i;
+    bindings[i].descriptorType = i < 2 ? VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER : VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+    bindings[i].descriptorCount = 1;
+    bindings[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+  }
+  VkDescriptorSetLayoutCreateInfo setLayoutInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  setLayoutInfo.bindingCount = uint32_t(bindings.size());
+  setLayoutInfo.pBindings = bindings.data();
+  VkDescriptorSetLayout setLayout = VK_NULL_HANDLE;
+  check(vkCreateDescriptorSetLayout(vkDevice, &setLayoutInfo, nullptr, &setLayout), "vkCreateDescriptorSetLayout");
+  VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(RenderPush)};
+  VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  layoutInfo.setLayoutCount = 1;
+  layoutInfo.pSetLayouts = &setLayout;
+  layoutInfo.pushConstantRangeCount = 1;
+  layoutInfo.pPushConstantRanges = &range;
+  VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
+  check(vkCreatePipelineLayout(vkDevice, &layoutInfo, nullptr, &pipelineLayout), "vkCreatePipelineLayout");
+  VkShaderModule module = objects.createShader(glint::spirv::toksvig_compare_render_comp);
+  VkComputePipelineCreateInfo pipelineInfo{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  pipelineInfo.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  pipelineInfo.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  pipelineInfo.stage.module = module;
+  pipelineInfo.stage.pName = "main";
+  pipelineInfo.layout = pipelineLayout;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  check(vkCreateComputePipelines(vkDevice, VK_NULL_HANDLE, 1, &pipelineInfo, nullptr, &pipeline),
+        "vkCreateComputePipelines");
+  std::array<VkDescriptorPoolSize, 2> poolSizes{
+      {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}, {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1}}};
+  VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  poolInfo.maxSets = 1;
+  poolInfo.poolSizeCount = uint32_t(poolSizes.size());
+  poolInfo.pPoolSizes = poolSizes.data();
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  check(vkCreateDescriptorPool(vkDevice, &poolInfo, nullptr, &pool), "vkCreateDescriptorPool");
+  VkDescriptorSetAllocateInfo allocInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  allocInfo.descriptorPool = pool;
+  allocInfo.descriptorSetCount = 1;
+  allocInfo.pSetLayouts = &setLayout;
+  VkDescriptorSet set = VK_NULL_HANDLE;
+  check(vkAllocateDescriptorSets(vkDevice, &allocInfo, &set), "vkAllocateDescriptorSets");
+  const VkDescriptorImageInfo mipsInfo{sampler, generator.normalMips().view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkDescriptorImageInfo lutInfo = lut.descriptorImageInfo();
+  lutInfo.imageLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  const VkDescriptorImageInfo targetInfo{VK_NULL_HANDLE, target.view, VK_IMAGE_LAYOUT_GENERAL};
+  std::array<VkWriteDescriptorSet, 3> writes{};
+  const VkDescriptorImageInfo* infos[3] = {&mipsInfo, &lutInfo, &targetInfo};
+  for (uint32_t i = 0; i < 3; ++i) {
+    writes[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    writes[i].dstSet = set;
+    writes[i].dstBinding = i;
+    writes[i].descriptorCount = 1;
+    writes[i].descriptorType = bindings[i].descriptorType;
+    writes[i].pImageInfo = infos[i];
+  }
+  vkUpdateDescriptorSets(vkDevice, uint32_t(writes.size()), writes.data(), 0, nullptr);
+
+  RenderPush push{};
+  push.panelWidth = int32_t(options.panelWidth);
+  push.panelHeight = int32_t(options.panelHeight);
+  push.gtSide = int32_t(options.gtSide);
+  push.lutLayer = int32_t(lutLayer);
+  push.exponent = options.imageExponent;
+  push.tilesPerUnit = options.tilesPerUnit;
+  push.cameraHeight = 1.0f;
+  push.pitch = float(-9.5 * M_PI / 180.0);
+  push.tanHalfFov = float(std::tan(10.0 * M_PI / 180.0));
+  push.sunElevation = float(6.0 * M_PI / 180.0);
+  push.sunAzimuth = 0.0f;
+  push.exposure = 1.5f;
+  std::printf("rendering %u x %u (4 panels), ground truth %u samples a pixel ...\n", width, height,
+              options.gtSide * options.gtSide);
+  std::fflush(stdout);
+  glint::Status recorded;
+  const glint::ImageState undefined{VK_IMAGE_LAYOUT_UNDEFINED, VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE};
+  const glint::ImageState storageWrite{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                                       VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
+  glint::Status submitted = device.submit([&](VkCommandBuffer cmd) {
+    glint::ToksvigMipRecordDesc record;  // the texels uploaded for the numbers are reused
+    record.outputsAfter = glint::kSampledByCompute;
+    recorded = generator.record(cmd, record);
+    imageBarrier(cmd, lut.image(), lut.desc().finalState, glint::kSampledByCompute, lut.layerCount());
+    imageBarrier(cmd, target.image, undefined, storageWrite);
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelineLayout, 0, 1, &set, 0, nullptr);
+    vkCmdPushConstants(cmd, pipelineLayout, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof push, &push);
+    vkCmdDispatch(cmd, (width + 7) / 8, (height + 7) / 8, 1);
+    imageBarrier(cmd, target.image, storageWrite, glint::kTransferSource);
+    imageBarrier(cmd, lut.image(), glint::kSampledByCompute, lut.desc().finalState, lut.layerCount());
+  });
+  if (!recorded) fail(recorded.message());
+  if (!submitted) fail(submitted.message());
+  glint::ImageRegion region;
+  region.image = target.image;
+  region.format = VK_FORMAT_R8G8B8A8_UNORM;
+  region.width = width;
+  region.height = height;
+  region.state = glint::kTransferSource;
+  glint::Result<std::vector<std::byte>> texels = device.readImage(region);
+  if (!texels) fail(texels.message());
+  glint::io::FloatImage image;
+  image.width = width;
+  image.height = height;
+  image.channels = 3;
+  image.pixels.resize(size_t(width) * height * 3);
+  for (size_t i = 0; i < size_t(width) * height; ++i)
+    for (int c = 0; c < 3; ++c) image.pixels[3 * i + c] = float(uint8_t((*texels)[4 * i + c])) / 255.0f;
+  // Image-space error of each panel against the ground-truth panel (luma of the 8-bit values).
+  const char* names[3] = {"renormalized mips", "Toksvig LUT", "Toksvig analytic"};
+  for (uint32_t panel = 0; panel < 3; ++panel) {
+    double sum = 0, mean = 0, meanTruth = 0;
+    size_t n = 0;
+    for (uint32_t y = 0; y < height; ++y)
+      for (uint32_t x = 0; x < options.panelWidth; ++x) {
+        double a = 0, b = 0;
+        for (int c = 0; c < 3; ++c) {
+          a += image.at(panel * options.panelWidth + x, y, c) / 3;
+          b += image.at(3 * options.panelWidth + x, y, c) / 3;
+        }
+        sum += (a - b) * (a - b);
+        mean += a;
+        meanTruth += b;
+        ++n;
+      }
+    std::printf("image panel %-18s RMSE against ground truth %.4f, mean %.4f (ground truth %.4f)\n", names[panel],
+                std::sqrt(sum / n), mean / n, meanTruth / n);
+  }
+  glint::Status written = glint::io::writeImage(options.png, image);
+  if (!written) fail(written.message());
+  std::printf("wrote %s (panels: renormalized mips | Toksvig LUT | Toksvig analytic | ground truth)\n",
+              options.png.c_str());
+  if (device.validationMessageCount() > 0) fail("validation: " + device.lastValidationMessage());
+  vkDestroyDescriptorPool(vkDevice, pool, nullptr);
+  vkDestroyPipeline(vkDevice, pipeline, nullptr);
+  vkDestroyShaderModule(vkDevice, module, nullptr);
+  vkDestroyPipelineLayout(vkDevice, pipelineLayout, nullptr);
+  vkDestroyDescriptorSetLayout(vkDevice, setLayout, nullptr);
+  vkDestroySampler(vkDevice, sampler, nullptr);
+  objects.destroy(target);
 }
 
 int run(const Options& options) {
@@ -370,6 +559,11 @@ int run(const Options& options) {
     out << "  ]\n}\n";
     std::printf("wrote %s\n", options.json.c_str());
   }
+  if (!options.png.empty()) {
+    size_t e = 0;
+    while (e < kExponents.size() && kExponents[e] != options.imageExponent) ++e;
+    renderImage(options, *device, generators[e], *lut, uint32_t(e));
+  }
   if (options.maxGainLoss >= 0 && worstLoss > options.maxGainLoss) {
     std::fprintf(stderr, "glint-toksvig-compare: the library path loses %.2f percentage points of gain (> %.2f)\n",
                  100 * worstLoss, 100 * options.maxGainLoss);
@@ -391,10 +585,25 @@ int main(int argc, char** argv) {
                  "fail (exit 3) if the library path's gain is more than this fraction below float64's");
   app.add_option("--device", options.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
   app.add_flag("--validate", options.validation, "enable the Khronos validation layer");
+  app.add_option("--png", options.png, "render the before/after image to this PNG");
+  app.add_option("--panel-width", options.panelWidth, "image: width of each of the 4 panels")->capture_default_str();
+  app.add_option("--panel-height", options.panelHeight, "image: height")->capture_default_str();
+  app.add_option("--gt-side", options.gtSide, "image: ground truth takes side^2 samples a pixel")->capture_default_str();
+  app.add_option("--image-exponent", options.imageExponent, "image: Blinn-Phong exponent, 16, 40 or 128")
+      ->capture_default_str();
+  app.add_option("--tiles-per-unit", options.tilesPerUnit, "image: map repeats per camera height")->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
+  }
+  if (options.imageExponent != 16 && options.imageExponent != 40 && options.imageExponent != 128) {
+    std::fprintf(stderr, "glint-toksvig-compare: --image-exponent %g: must be 16, 40 or 128\n", options.imageExponent);
+    return 2;
+  }
+  if (options.panelWidth < 8 || options.panelHeight < 8 || options.gtSide < 1) {
+    std::fprintf(stderr, "glint-toksvig-compare: --panel-width, --panel-height must be >= 8 and --gt-side >= 1\n");
+    return 2;
   }
   return run(options);
 }

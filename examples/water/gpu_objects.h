@@ -53,6 +53,6 @@ class GpuObjects {
 // The one image barrier helper of the demo (synchronization2).
 void imageBarrier(VkCommandBuffer cmd, VkImage image, VkImageAspectFlags aspect, VkImageLayout oldLayout,
                   VkImageLayout newLayout, VkPipelineStageFlags2 srcStages, VkAccessFlags2 srcAccess,
-                  VkPipelineStageFlags2 dstStages, VkAccessFlags2 dstAccess);
+                  VkPipelineStageFlags2 dstStages, VkAccessFlags2 dstAccess, uint32_t layerCount = 1);
 
 }  // namespace pond
