@@ -47,6 +47,8 @@ namespace {
 struct Options {
   std::string map = GLINT_DEFAULT_NORMAL_MAP;
   uint32_t synthetic = 0;
+  uint32_t crop = 0;
+  double minGain = -1;
   std::string json;
   std::string device;
   bool validation = false;
@@ -347,11 +349,11 @@ int run(const Options& options) {
     glint::Result<glint::io::FloatImage> image = glint::io::readImage(options.map);
     if (!image) fail(image.message());
     if (image->channels < 2) fail(options.map + ": needs at least 2 channels, has " + std::to_string(image->channels));
-    width = image->width;
-    height = image->height;
+    width = options.crop > 0 ? std::min(options.crop, image->width) : image->width;
+    height = options.crop > 0 ? std::min(options.crop, image->height) : image->height;
     rgba.resize(size_t(width) * height * 4);
     for (size_t i = 0; i < size_t(width) * height; ++i) {
-      const float* p = &image->pixels[i * image->channels];
+      const float* p = &image->pixels[((i / width) * image->width + i % width) * image->channels];
       const float x = 2 * p[0] - 1, y = 2 * p[1] - 1;
       const float z = image->channels >= 3 ? 2 * p[2] - 1 : std::sqrt(std::max(0.0f, 1 - x * x - y * y));
       rgba[4 * i + 0] = x;
@@ -564,6 +566,13 @@ int run(const Options& options) {
     while (e < kExponents.size() && kExponents[e] != options.imageExponent) ++e;
     renderImage(options, *device, generators[e], *lut, uint32_t(e));
   }
+  if (options.minGain >= 0)
+    for (const Row& row : rows)
+      if (row.level >= 2 && row.naive >= 1e-4 && row.gain(row.analytic) < options.minGain) {
+        std::fprintf(stderr, "glint-toksvig-compare: float64 Toksvig gains only %.1f%% at level %u, s = %g (< %.1f%%)\n",
+                     100 * row.gain(row.analytic), row.level, row.s, 100 * options.minGain);
+        return 3;
+      }
   if (options.maxGainLoss >= 0 && worstLoss > options.maxGainLoss) {
     std::fprintf(stderr, "glint-toksvig-compare: the library path loses %.2f percentage points of gain (> %.2f)\n",
                  100 * worstLoss, 100 * options.maxGainLoss);
@@ -579,6 +588,9 @@ int main(int argc, char** argv) {
   Options options;
   app.add_option("--map", options.map, "tangent-space normal map file (OpenGL green)")->capture_default_str();
   app.add_option("--synthetic", options.synthetic, "use a synthetic band-limited noise map of this size instead");
+  app.add_option("--crop", options.crop, "use only the top-left N x N texels of the map");
+  app.add_option("--min-gain", options.minGain,
+                 "fail (exit 3) if float64 Toksvig's gain is below this fraction at some level >= 2");
   app.add_flag("--directx", options.directX, "the map's green channel points down (DirectX convention)");
   app.add_option("--json", options.json, "write the table as JSON to this file");
   app.add_option("--max-gain-loss", options.maxGainLoss,

@@ -131,3 +131,28 @@ if(TARGET glint-bake)
   glint_lut_refuses(layout "--layout spiral: must be seed or warped" --exponent 8 --layout spiral --out ${never})
   glint_lut_refuses(no_out "--out is required" --exponent 8)
 endif()
+
+# glint-toksvig-compare: glint's GPU path (fp16 chain, R16F LUT) keeps the float64 Toksvig gain over the
+# renormalized mips but 2 percentage points at every level and exponent, on a synthetic map and a real one
+# (small sizes); it also renders a tiny before/after image with validation on; bad input is refused.
+if(TARGET glint-toksvig-compare)
+  set(GLINT_COMPARE_OUT ${CMAKE_CURRENT_BINARY_DIR}/output/tools)
+  file(MAKE_DIRECTORY ${GLINT_COMPARE_OUT})
+  add_test(NAME tools.toksvig_compare.synthetic
+    COMMAND glint-toksvig-compare --synthetic 128 --max-gain-loss 0.02 --min-gain 0.6 --validate
+            --json ${GLINT_COMPARE_OUT}/toksvig_compare_synthetic.json --png ${GLINT_COMPARE_OUT}/toksvig_compare_synthetic.png
+            --panel-width 64 --panel-height 48 --gt-side 4)
+  add_test(NAME tools.toksvig_compare.real_map
+    COMMAND glint-toksvig-compare --map ${PROJECT_SOURCE_DIR}/examples/data/normals/pmndrs_normals_0001.png --crop 128
+            --max-gain-loss 0.02 --min-gain 0.6 --validate --json ${GLINT_COMPARE_OUT}/toksvig_compare_0001.json)
+  set_tests_properties(tools.toksvig_compare.synthetic tools.toksvig_compare.real_map PROPERTIES LABELS tools
+                       ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  add_test(NAME tools.toksvig_compare.refuses_exponent
+    COMMAND ${CMAKE_COMMAND} "-DEXPECT=--image-exponent 7: must be 16, 40 or 128" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake
+            -- $<TARGET_FILE:glint-toksvig-compare> --image-exponent 7)
+  add_test(NAME tools.toksvig_compare.refuses_missing_map
+    COMMAND ${CMAKE_COMMAND} -DEXPECT=no_such_map -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake
+            -- $<TARGET_FILE:glint-toksvig-compare> --map ${GLINT_COMPARE_OUT}/no_such_map.png)
+  set_tests_properties(tools.toksvig_compare.refuses_exponent tools.toksvig_compare.refuses_missing_map PROPERTIES
+                       LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+endif()
