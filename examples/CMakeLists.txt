@@ -60,3 +60,13 @@ if(TARGET glint::io)
   add_executable(glint-wave glint_wave.cpp)
   target_link_libraries(glint-wave PRIVATE glint::glint glint::io CLI11::CLI11)
 endif()
+
+# glint-bench: timings of every part beside a bare stencil shader and the CPU references (README
+# "Performance"). It times a full pond frame, so it links the pond library.
+glint_embed_shaders(
+  TARGET bench_shaders
+  NAMESPACE glint::spirv
+  SOURCES bench/bench_bare_step.comp
+)
+add_executable(glint-bench glint_bench.cpp)
+target_link_libraries(glint-bench PRIVATE pond bench_shaders glint::glint CLI11::CLI11)

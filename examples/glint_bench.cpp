@@ -1,0 +1,712 @@
+// glint-bench: how fast each part of glint is, beside what a user would otherwise run (a bare stencil
+// shader, the CPU references), on the device at hand. Every figure is the median of several runs after
+// a warm-up; GPU work is timed with GPU timestamps; ratios come from the same run, so that a noisy
+// machine cannot fake them. Prints a table; --json FILE writes the same figures (README "Performance"
+// lists the keys).
+#include <glint/headless.h>
+#include <glint/reference/specular_lut.h>
+#include <glint/reference/toksvig_mips.h>
+#include <glint/reference/wave.h>
+#include <glint/specular_lut.h>
+#include <glint/toksvig_mip_generator.h>
+#include <glint/wave_sim.h>
+
+#include <glint_shaders/bench_bare_step_comp.spv.h>
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "water/frame_timer.h"
+#include "water/pond_renderer.h"
+#include "water/pond_simulation.h"
+
+namespace {
+
+using pond::check;
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+template <typename T>
+T take(glint::Result<T>&& result, const char* what) {
+  if (!result) throw std::runtime_error(std::string(what) + ": " + result.message());
+  return std::move(result).value();
+}
+void take(const glint::Status& status, const char* what) {
+  if (!status) throw std::runtime_error(std::string(what) + ": " + status.message());
+}
+
+// Memory glint holds: the Context used for the glint objects loads vkAllocateMemory / vkFreeMemory
+// through these wrappers, which add up the sizes of live allocations.
+PFN_vkGetInstanceProcAddr realGetInstanceProcAddr = nullptr;
+PFN_vkGetDeviceProcAddr realGetDeviceProcAddr = nullptr;
+PFN_vkAllocateMemory realAllocateMemory = nullptr;
+PFN_vkFreeMemory realFreeMemory = nullptr;
+std::vector<std::pair<VkDeviceMemory, VkDeviceSize>> liveAllocations;
+VkDeviceSize liveBytes = 0;
+
+VKAPI_ATTR VkResult VKAPI_CALL countingAllocateMemory(VkDevice device, const VkMemoryAllocateInfo* info,
+                                                      const VkAllocationCallbacks* allocator, VkDeviceMemory* memory) {
+  const VkResult result = realAllocateMemory(device, info, allocator, memory);
+  if (result == VK_SUCCESS) {
+    liveAllocations.emplace_back(*memory, info->allocationSize);
+    liveBytes += info->allocationSize;
+  }
+  return result;
+}
+VKAPI_ATTR void VKAPI_CALL countingFreeMemory(VkDevice device, VkDeviceMemory memory, const VkAllocationCallbacks* allocator) {
+  for (size_t i = 0; i < liveAllocations.size(); ++i)
+    if (liveAllocations[i].first == memory) {
+      liveBytes -= liveAllocations[i].second;
+      liveAllocations.erase(liveAllocations.begin() + std::ptrdiff_t(i));
+      break;
+    }
+  realFreeMemory(device, memory, allocator);
+}
+PFN_vkVoidFunction intercept(const char* name) {
+  if (std::string(name) == "vkAllocateMemory") return reinterpret_cast<PFN_vkVoidFunction>(&countingAllocateMemory);
+  if (std::string(name) == "vkFreeMemory") return reinterpret_cast<PFN_vkVoidFunction>(&countingFreeMemory);
+  return nullptr;
+}
+VKAPI_ATTR PFN_vkVoidFunction VKAPI_CALL countingGetDeviceProcAddr(VkDevice device, const char* name) {
+  if (PFN_vkVoidFunction f = intercept(name)) return f;
+  return realGetDeviceProcAddr(device, name);
+}
+VKAPI_ATTR PFN_vkVoidFunction VKAPI_CALL countingGetInstanceProcAddr(VkInstance instance, const char* name) {
+  if (PFN_vkVoidFunction f = intercept(name)) return f;
+  if (std::string(name) == "vkGetDeviceProcAddr") return reinterpret_cast<PFN_vkVoidFunction>(&countingGetDeviceProcAddr);
+  return realGetInstanceProcAddr(instance, name);
+}
+
+glint::Context createCountingContext(glint::HeadlessDevice& gpu) {
+  glint::ContextDesc desc = gpu.contextDesc();
+  realGetInstanceProcAddr = gpu.getInstanceProcAddr();
+  realGetDeviceProcAddr = gpu.getDeviceProcAddr();
+  realAllocateMemory = reinterpret_cast<PFN_vkAllocateMemory>(realGetDeviceProcAddr(gpu.device(), "vkAllocateMemory"));
+  realFreeMemory = reinterpret_cast<PFN_vkFreeMemory>(realGetDeviceProcAddr(gpu.device(), "vkFreeMemory"));
+  desc.getInstanceProcAddr = &countingGetInstanceProcAddr;
+  desc.getDeviceProcAddr = &countingGetDeviceProcAddr;
+  return take(glint::Context::create(desc), "Context::create");
+}
+
+// A few GPU timestamps: each timed() submits one command buffer, waits, and returns the intervals
+// between consecutive queries in milliseconds.
+class GpuClock {
+ public:
+  static constexpr uint32_t kQueries = 4;
+  explicit GpuClock(glint::HeadlessDevice& gpu) : gpu_(gpu) {
+    VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
+    info.queryType = VK_QUERY_TYPE_TIMESTAMP;
+    info.queryCount = kQueries;
+    check(vkCreateQueryPool(gpu.device(), &info, nullptr, &pool_), "vkCreateQueryPool");
+  }
+  ~GpuClock() { vkDestroyQueryPool(gpu_.device(), pool_, nullptr); }
+  VkQueryPool pool() const { return pool_; }
+  void stamp(VkCommandBuffer cmd, uint32_t query) const {
+    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_, query);
+  }
+  // `record` writes queries 0..used-1 itself (via stamp() or WaveTimestamps).
+  std::vector<double> timed(uint32_t used, const std::function<void(VkCommandBuffer)>& record) {
+    take(gpu_.submit([&](VkCommandBuffer cmd) {
+      vkCmdResetQueryPool(cmd, pool_, 0, kQueries);
+      record(cmd);
+    }), "submit");
+    uint64_t ticks[kQueries] = {};
+    check(vkGetQueryPoolResults(gpu_.device(), pool_, 0, used, sizeof(ticks), ticks, sizeof(uint64_t),
+                                VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT), "vkGetQueryPoolResults");
+    std::vector<double> ms;
+    for (uint32_t i = 1; i < used; ++i) ms.push_back(double(ticks[i] - ticks[i - 1]) * gpu_.timestampPeriodNs() * 1e-6);
+    return ms;
+  }
+
+ private:
+  glint::HeadlessDevice& gpu_;
+  VkQueryPool pool_ = VK_NULL_HANDLE;
+};
+
+// The yardstick: REFERENCE.md section 3's bare step (examples/bench/bench_bare_step.comp).
+class BareStep {
+ public:
+  BareStep(glint::HeadlessDevice& gpu, uint32_t size) : device_(gpu.device()), objects_(gpu.physicalDevice(), gpu.device()), size_(size) {
+    for (pond::GpuImage& image : images_)
+      image = objects_.createImage(VK_FORMAT_R32_SFLOAT, {size, size}, VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT);
+    VkDescriptorSetLayoutBinding bindings[2] = {};
+    for (uint32_t i = 0; i < 2; ++i) {
+      bindings[i].binding = i;
+      bindings[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+      bindings[i].descriptorCount = 1;
+      bindings[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+    }
+    VkDescriptorSetLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+    layoutInfo.bindingCount = 2;
+    layoutInfo.pBindings = bindings;
+    check(vkCreateDescriptorSetLayout(device_, &layoutInfo, nullptr, &setLayout_), "vkCreateDescriptorSetLayout");
+    VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, 12};
+    VkPipelineLayoutCreateInfo pipelineLayoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+    pipelineLayoutInfo.setLayoutCount = 1;
+    pipelineLayoutInfo.pSetLayouts = &setLayout_;
+    pipelineLayoutInfo.pushConstantRangeCount = 1;
+    pipelineLayoutInfo.pPushConstantRanges = &range;
+    check(vkCreatePipelineLayout(device_, &pipelineLayoutInfo, nullptr, &layout_), "vkCreatePipelineLayout");
+    VkShaderModule module = objects_.createShader(glint::spirv::bench_bare_step_comp);
+    VkComputePipelineCreateInfo pipelineInfo{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    pipelineInfo.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    pipelineInfo.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    pipelineInfo.stage.module = module;
+    pipelineInfo.stage.pName = "main";
+    pipelineInfo.layout = layout_;
+    check(vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &pipelineInfo, nullptr, &pipeline_), "vkCreateComputePipelines");
+    vkDestroyShaderModule(device_, module, nullptr);
+    VkDescriptorPoolSize poolSize{VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 4};
+    VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+    poolInfo.maxSets = 2;
+    poolInfo.poolSizeCount = 1;
+    poolInfo.pPoolSizes = &poolSize;
+    check(vkCreateDescriptorPool(device_, &poolInfo, nullptr, &pool_), "vkCreateDescriptorPool");
+    VkDescriptorSetLayout layouts[2] = {setLayout_, setLayout_};
+    VkDescriptorSetAllocateInfo allocate{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+    allocate.descriptorPool = pool_;
+    allocate.descriptorSetCount = 2;
+    allocate.pSetLayouts = layouts;
+    check(vkAllocateDescriptorSets(device_, &allocate, sets_), "vkAllocateDescriptorSets");
+    for (uint32_t s = 0; s < 2; ++s) {  // set s reads image s as h and overwrites image 1 - s
+      VkDescriptorImageInfo infos[2] = {{VK_NULL_HANDLE, images_[s].view, VK_IMAGE_LAYOUT_GENERAL},
+                                        {VK_NULL_HANDLE, images_[1 - s].view, VK_IMAGE_LAYOUT_GENERAL}};
+      VkWriteDescriptorSet writes[2] = {};
+      for (uint32_t b = 0; b < 2; ++b) {
+        writes[b] = {VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET};
+        writes[b].dstSet = sets_[s];
+        writes[b].dstBinding = b;
+        writes[b].descriptorCount = 1;
+        writes[b].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_IMAGE;
+        writes[b].pImageInfo = &infos[b];
+      }
+      vkUpdateDescriptorSets(device_, 2, writes, 0, nullptr);
+    }
+    take(gpu.submit([&](VkCommandBuffer cmd) {
+      VkClearColorValue value{};
+      value.float32[0] = 0.01f;
+      VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+      for (pond::GpuImage& image : images_) {
+        pond::imageBarrier(cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                           VK_PIPELINE_STAGE_2_NONE, VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT);
+        vkCmdClearColorImage(cmd, image.image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, &value, 1, &range);
+        pond::imageBarrier(cmd, image.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_GENERAL,
+                           VK_PIPELINE_STAGE_2_CLEAR_BIT, VK_ACCESS_2_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT);
+      }
+    }), "bare step clear");
+  }
+  ~BareStep() {
+    vkDestroyPipeline(device_, pipeline_, nullptr);
+    vkDestroyPipelineLayout(device_, layout_, nullptr);
+    vkDestroyDescriptorPool(device_, pool_, nullptr);
+    vkDestroyDescriptorSetLayout(device_, setLayout_, nullptr);
+    for (pond::GpuImage& image : images_) objects_.destroy(image);
+  }
+  // `steps` dispatches, a compute-to-compute barrier between each two.
+  void record(VkCommandBuffer cmd, uint32_t steps) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+    struct { int32_t width, height; float courantSquared; } constants{int32_t(size_), int32_t(size_), 0.25f};
+    vkCmdPushConstants(cmd, layout_, VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(constants), &constants);
+    for (uint32_t i = 0; i < steps; ++i) {
+      if (i > 0) {
+        VkMemoryBarrier2 barrier{VK_STRUCTURE_TYPE_MEMORY_BARRIER_2};
+        barrier.srcStageMask = barrier.dstStageMask = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;
+        barrier.srcAccessMask = barrier.dstAccessMask = VK_ACCESS_2_SHADER_STORAGE_READ_BIT | VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT;
+        VkDependencyInfo dependency{VK_STRUCTURE_TYPE_DEPENDENCY_INFO};
+        dependency.memoryBarrierCount = 1;
+        dependency.pMemoryBarriers = &barrier;
+        vkCmdPipelineBarrier2(cmd, &dependency);
+      }
+      vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &sets_[current_], 0, nullptr);
+      vkCmdDispatch(cmd, (size_ + 15) / 16, (size_ + 15) / 16, 1);
+      current_ = 1 - current_;
+    }
+  }
+
+ private:
+  VkDevice device_;
+  pond::GpuObjects objects_;
+  uint32_t size_;
+  pond::GpuImage images_[2];
+  VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
+  VkPipelineLayout layout_ = VK_NULL_HANDLE;
+  VkPipeline pipeline_ = VK_NULL_HANDLE;
+  VkDescriptorPool pool_ = VK_NULL_HANDLE;
+  VkDescriptorSet sets_[2] = {};
+  uint32_t current_ = 0;
+};
+
+std::vector<float> wavePattern(uint32_t size) {
+  std::vector<float> h(size_t(size) * size);
+  for (uint32_t y = 0; y < size; ++y)
+    for (uint32_t x = 0; x < size; ++x)
+      h[size_t(y) * size + x] = 0.01f * std::sin(0.21f * float(x)) * std::cos(0.17f * float(y));
+  return h;
+}
+
+// Rocks: a few discs of obstacle cells, so that the obstacle variant of the step runs.
+std::vector<uint8_t> rockMask(uint32_t size) {
+  std::vector<uint8_t> mask(size_t(size) * size, 0);
+  const float r = 0.06f * float(size);
+  const float centres[3][2] = {{0.3f, 0.3f}, {0.7f, 0.4f}, {0.45f, 0.75f}};
+  for (uint32_t y = 0; y < size; ++y)
+    for (uint32_t x = 0; x < size; ++x)
+      for (const auto& c : centres) {
+        const float dx = float(x) - c[0] * float(size), dy = float(y) - c[1] * float(size);
+        if (dx * dx + dy * dy < r * r) mask[size_t(y) * size + x] = 1;
+      }
+  return mask;
+}
+
+// A bumpy RGBA8 normal map (tangent space, +z up) whose mips have real variance.
+std::vector<std::byte> bumpyNormals(uint32_t size) {
+  std::vector<std::byte> texels(size_t(size) * size * 4);
+  for (uint32_t y = 0; y < size; ++y)
+    for (uint32_t x = 0; x < size; ++x) {
+      const float sx = 0.5f * std::sin(0.05f * float(x) + 0.3f * std::sin(0.011f * float(y)));
+      const float sy = 0.5f * std::cos(0.07f * float(y) + 0.2f * std::sin(0.013f * float(x)));
+      const float len = std::sqrt(sx * sx + sy * sy + 1.0f);
+      const float n[3] = {sx / len, sy / len, 1.0f / len};
+      std::byte* t = &texels[(size_t(y) * size + x) * 4];
+      for (int c = 0; c < 3; ++c) t[c] = std::byte(uint8_t(std::lround((n[c] * 0.5f + 0.5f) * 255.0f)));
+      t[3] = std::byte{255};
+    }
+  return texels;
+}
+
+struct WaveRow {
+  uint32_t size = 0;
+  uint32_t gpuSteps = 0, cpuSteps = 0;
+  double bareMsPerStep = 0, waveMsPerStep = 0, waveFullMsPerStep = 0, cpuMsPerStep = 0;
+  double ratio = 0, fullRatio = 0;  // medians of per-run ratios (same run)
+  uint64_t waveBytes = 0;
+  double cellsPerSecond(double msPerStep) const { return msPerStep > 0 ? double(size) * size / (msPerStep * 1e-3) : 0; }
+};
+
+struct StartupFigures {
+  double contextMs = 0, waveSimMs = 0, toksvigMs = 0, specularMs = 0, firstUseMs = 0;
+  double totalMs() const { return contextMs + waveSimMs + toksvigMs + specularMs; }
+  uint64_t waveSimBytes = 0, toksvigBytes = 0, specularBytes = 0;
+};
+
+glint::WaveSimDesc benchWaveDesc(uint32_t size, bool full) {
+  glint::WaveSimDesc desc;
+  desc.width = desc.height = size;
+  desc.courantSquared = 0.25f;
+  desc.dampingPerSecond = 0.25f;
+  desc.maxStepsPerFrame = 1024;
+  if (full) {  // what the pond uses: sponge edges, obstacles (set by the caller)
+    desc.edges = glint::WaveEdges::all(glint::WaveBoundary::sponge);
+    desc.spongeWidth = std::min<uint32_t>(16, size / 4);
+  }
+  return desc;
+}
+
+glint::ToksvigMipGeneratorDesc benchToksvigDesc(uint32_t size) {
+  glint::ToksvigMipGeneratorDesc desc;
+  desc.width = desc.height = size;
+  desc.decoding.encoding = glint::NormalEncoding::rgba8Unorm;
+  return desc;
+}
+
+glint::SpecularLutDesc benchLutDesc() {
+  glint::SpecularLutDesc desc;
+  desc.exponents = {8.0f, 64.0f, 512.0f};
+  desc.width = desc.height = 128;
+  return desc;
+}
+
+std::string jsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20) continue;
+    out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"glint-bench: times glint's GPU work beside a bare stencil shader and the CPU references."};
+  std::string jsonPath, device;
+  bool quick = false;
+  uint32_t runs = 0, frames = 0;
+  app.add_option("--json", jsonPath, "also write the figures as JSON to this file");
+  app.add_flag("--quick", quick, "a short run (fewer steps, runs and frames) for smoke tests");
+  app.add_option("--runs", runs, "timed runs per figure after the warm-up (default 7, --quick 3)")->check(CLI::Range(1u, 1000u));
+  app.add_option("--frames", frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
+  app.add_option("--device", device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  CLI11_PARSE(app, argc, argv);
+  if (runs == 0) runs = quick ? 3 : 7;
+  if (frames == 0) frames = quick ? 8 : 60;
+  const uint32_t stepDivisor = quick ? 8 : 1;
+
+  try {
+    glint::HeadlessDesc headlessDesc;
+    headlessDesc.device = device;
+    glint::HeadlessDevice gpu = take(glint::HeadlessDevice::create(headlessDesc), "HeadlessDevice::create");
+    const char* threadsEnv = std::getenv("LP_NUM_THREADS");
+    const std::string threads = threadsEnv ? threadsEnv : "unset";
+    std::printf("glint-bench: %s, LP_NUM_THREADS=%s, %u runs per figure after a warm-up%s\n", gpu.driverInfo().c_str(),
+                threads.c_str(), runs, quick ? " (--quick)" : "");
+    if (gpu.timestampPeriodNs() <= 0) throw std::runtime_error("the queue has no timestamps");
+
+    // Start-up first, before anything has compiled a pipeline in this process: Context::create, then one
+    // object of each type (each creates its pipelines). Then the first use of each (on lavapipe the
+    // shader compilation finishes at the first dispatch).
+    StartupFigures startup;
+    glint::Context context = [&] {
+      const Clock::time_point t = Clock::now();
+      glint::Context c = createCountingContext(gpu);
+      startup.contextMs = secondsSince(t) * 1e3;
+      return c;
+    }();
+    {
+      VkDeviceSize before = liveBytes;
+      Clock::time_point t = Clock::now();
+      glint::WaveSim sim = take(glint::WaveSim::create(context, benchWaveDesc(128, false)), "WaveSim::create");
+      startup.waveSimMs = secondsSince(t) * 1e3;
+      startup.waveSimBytes = liveBytes - before;
+      before = liveBytes;
+      t = Clock::now();
+      glint::ToksvigMipGenerator mips = take(glint::ToksvigMipGenerator::create(context, benchToksvigDesc(2048)), "ToksvigMipGenerator::create");
+      startup.toksvigMs = secondsSince(t) * 1e3;
+      startup.toksvigBytes = liveBytes - before;
+      before = liveBytes;
+      t = Clock::now();
+      glint::SpecularLutBaker lut = take(glint::SpecularLutBaker::create(context, benchLutDesc()), "SpecularLutBaker::create");
+      startup.specularMs = secondsSince(t) * 1e3;
+      startup.specularBytes = liveBytes - before;
+      const std::vector<std::byte> normals = bumpyNormals(2048);
+      t = Clock::now();
+      take(gpu.submit([&](VkCommandBuffer cmd) {
+        sim.recordSteps(cmd, 2);
+        glint::ToksvigMipRecordDesc record;
+        record.hostPixels = normals;
+        take(mips.record(cmd, record), "ToksvigMipGenerator::record");
+        lut.record(cmd);
+      }), "first use");
+      startup.firstUseMs = secondsSince(t) * 1e3;
+    }
+    std::printf("start-up: Context %.2f ms + WaveSim %.2f + ToksvigMipGenerator %.2f + SpecularLutBaker %.2f = %.2f ms "
+                "(first use of all three: %.1f ms more)\n",
+                startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(), startup.firstUseMs);
+    std::printf("memory held: WaveSim 128^2 %llu bytes, ToksvigMipGenerator 2048^2 %llu, SpecularLutBaker 3 x 128^2 %llu\n",
+                (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
+                (unsigned long long)startup.specularBytes);
+
+    GpuClock clock(gpu);
+
+    // WaveSim step throughput beside the bare step and the CPU reference. Per run, the three GPU
+    // variants run back to back, and each run's ratio is taken before the median.
+    std::vector<WaveRow> rows;
+    for (uint32_t size : {128u, 256u, 512u, 1024u, 2048u}) {
+      WaveRow row;
+      row.size = size;
+      const double cells = double(size) * size;
+      row.gpuSteps = std::max<uint32_t>(2, std::min<uint32_t>(400, uint32_t((1u << 25) / cells)) / stepDivisor);
+      row.cpuSteps = std::max<uint32_t>(1, row.gpuSteps / 8);
+      std::printf("WaveSim %u x %u: %u steps per run ...\n", size, size, row.gpuSteps);
+      std::fflush(stdout);
+      const std::vector<float> pattern = wavePattern(size);
+      const VkDeviceSize before = liveBytes;
+      glint::WaveSim plain = take(glint::WaveSim::create(context, benchWaveDesc(size, false)), "WaveSim::create");
+      row.waveBytes = liveBytes - before;
+      glint::WaveSim full = take(glint::WaveSim::create(context, benchWaveDesc(size, true)), "WaveSim::create");
+      take(plain.setState(pattern), "setState");
+      take(full.setState(pattern), "setState");
+      take(full.setObstacles(rockMask(size)), "setObstacles");
+      BareStep bare(gpu, size);
+      auto runWave = [&](glint::WaveSim& sim, uint32_t steps) {
+        const glint::WaveTimestamps stamps{clock.pool(), 0};
+        return clock.timed(3, [&](VkCommandBuffer cmd) { sim.recordSteps(cmd, steps, &stamps); })[0];
+      };
+      auto runBare = [&](uint32_t steps) {
+        return clock.timed(2, [&](VkCommandBuffer cmd) {
+          clock.stamp(cmd, 0);
+          bare.record(cmd, steps);
+          clock.stamp(cmd, 1);
+        })[0];
+      };
+      runWave(plain, row.gpuSteps);  // warm-up (and the uploads)
+      runWave(full, row.gpuSteps);
+      runBare(row.gpuSteps);
+      std::vector<double> bareMs, waveMs, fullMs, ratios, fullRatios;
+      for (uint32_t r = 0; r < runs; ++r) {
+        const double b = runBare(row.gpuSteps) / row.gpuSteps;
+        const double w = runWave(plain, row.gpuSteps) / row.gpuSteps;
+        const double f = runWave(full, row.gpuSteps) / row.gpuSteps;
+        bareMs.push_back(b);
+        waveMs.push_back(w);
+        fullMs.push_back(f);
+        ratios.push_back(b / w);  // WaveSim cells/s over bare cells/s
+        fullRatios.push_back(b / f);
+      }
+      row.bareMsPerStep = median(bareMs);
+      row.waveMsPerStep = median(waveMs);
+      row.waveFullMsPerStep = median(fullMs);
+      row.ratio = median(ratios);
+      row.fullRatio = median(fullRatios);
+
+      glint::reference::WaveParameters parameters;
+      parameters.width = parameters.height = size;
+      parameters.courantSquared = plain.courantSquared();
+      parameters.dampingPerStep = plain.dampingPerStep();
+      glint::reference::WaveReference reference(parameters);
+      reference.setState(pattern);
+      reference.step(1);  // warm-up
+      std::vector<double> cpuMs;
+      for (uint32_t r = 0; r < runs; ++r) {
+        const Clock::time_point t = Clock::now();
+        reference.step(row.cpuSteps);
+        cpuMs.push_back(secondsSince(t) * 1e3 / row.cpuSteps);
+      }
+      row.cpuMsPerStep = median(cpuMs);
+      rows.push_back(row);
+    }
+
+    // The seed configuration inside a full 1280 x 720 pond frame: 128 x 128, two steps a frame at 120
+    // steps per second and 60 frames per second, published, then the pond drawn.
+    double frameSim = 0, framePublish = 0, frameDraw = 0;
+    uint32_t timedFrames = 0;
+    {
+      std::printf("pond frame 1280 x 720, 128 x 128 seed grid: %u frames ...\n", frames);
+      std::fflush(stdout);
+      constexpr uint32_t kFramesInFlight = 2;
+      pond::PondSimulationDesc simulationDesc;
+      simulationDesc.framesInFlight = kFramesInFlight;
+      pond::PondSimulation simulation(gpu.context(), simulationDesc);
+      pond::PondRendererDesc rendererDesc;
+      rendererDesc.framesInFlight = kFramesInFlight;
+      rendererDesc.surfaceView = simulation.surface().view;
+      rendererDesc.surfaceSampler = simulation.surface().sampler;
+      rendererDesc.waterGridSize = simulationDesc.gridSize;
+      pond::PondRenderer renderer(gpu, rendererDesc);
+      pond::FrameTimer timer(gpu, kFramesInFlight);
+      pond::GpuObjects objects(gpu.physicalDevice(), gpu.device());
+      pond::GpuImage color = objects.createImage(rendererDesc.colorFormat, rendererDesc.extent, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
+      VkDevice vkDevice = gpu.device();
+      struct Slot {
+        VkCommandPool pool = VK_NULL_HANDLE;
+        VkCommandBuffer cmd = VK_NULL_HANDLE;
+        VkFence fence = VK_NULL_HANDLE;
+      };
+      std::vector<Slot> slots(kFramesInFlight);
+      for (Slot& slot : slots) {
+        VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
+        poolInfo.queueFamilyIndex = gpu.queueFamilyIndex();
+        check(vkCreateCommandPool(vkDevice, &poolInfo, nullptr, &slot.pool), "vkCreateCommandPool");
+        VkCommandBufferAllocateInfo allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+        allocate.commandPool = slot.pool;
+        allocate.commandBufferCount = 1;
+        check(vkAllocateCommandBuffers(vkDevice, &allocate, &slot.cmd), "vkAllocateCommandBuffers");
+        VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+        fenceInfo.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+        check(vkCreateFence(vkDevice, &fenceInfo, nullptr, &slot.fence), "vkCreateFence");
+      }
+      std::vector<double> simMs, publishMs, drawMs;
+      const uint32_t warmup = 2;
+      auto collect = [&](uint32_t index, uint32_t frame) {
+        const pond::StageTimes times = timer.collect(index);
+        if (times.valid && frame >= warmup) {
+          simMs.push_back(times.simulation);
+          publishMs.push_back(times.publish);
+          drawMs.push_back(times.draw);
+        }
+      };
+      const float frameSeconds = 1.0f / 60.0f;
+      for (uint32_t frame = 0; frame < frames + warmup; ++frame) {
+        const uint32_t index = frame % kFramesInFlight;
+        Slot& slot = slots[index];
+        check(vkWaitForFences(vkDevice, 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+        check(vkResetFences(vkDevice, 1, &slot.fence), "vkResetFences");
+        if (frame >= kFramesInFlight) collect(index, frame - kFramesInFlight);
+        check(vkResetCommandPool(vkDevice, slot.pool, 0), "vkResetCommandPool");
+        VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+        begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+        check(vkBeginCommandBuffer(slot.cmd, &begin), "vkBeginCommandBuffer");
+        const float seconds = float(frame + 1) * frameSeconds;
+        const glint::WaveTimestamps stamps = timer.waveTimestamps(slot.cmd, index);
+        simulation.record(slot.cmd, frameSeconds, seconds, &stamps);
+        pond::imageBarrier(slot.cmd, color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
+                           VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                           VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                           VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+        pond::PondFrame view;
+        view.seconds = seconds;
+        view.boat = simulation.boatPose();
+        view.showBoat = simulation.boat();
+        renderer.record(slot.cmd, index, view, color.view);
+        timer.mark(slot.cmd, index, pond::Stage::draw);
+        check(vkEndCommandBuffer(slot.cmd), "vkEndCommandBuffer");
+        VkCommandBufferSubmitInfo commandInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
+        commandInfo.commandBuffer = slot.cmd;
+        VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
+        submit.commandBufferInfoCount = 1;
+        submit.pCommandBufferInfos = &commandInfo;
+        check(vkQueueSubmit2(gpu.queue(), 1, &submit, slot.fence), "vkQueueSubmit2");
+      }
+      check(vkDeviceWaitIdle(vkDevice), "vkDeviceWaitIdle");
+      for (uint32_t i = 0; i < kFramesInFlight; ++i) {
+        const uint32_t frame = frames + warmup - kFramesInFlight + i;
+        collect(frame % kFramesInFlight, frame);
+      }
+      frameSim = median(simMs);
+      framePublish = median(publishMs);
+      frameDraw = median(drawMs);
+      timedFrames = uint32_t(simMs.size());
+      for (Slot& slot : slots) {
+        vkDestroyFence(vkDevice, slot.fence, nullptr);
+        vkDestroyCommandPool(vkDevice, slot.pool, nullptr);
+      }
+      objects.destroy(color);
+    }
+    const double frameWater = frameSim + framePublish;
+    const double frameTotal = frameWater + frameDraw;
+    const double frameShare = frameTotal > 0 ? frameWater / frameTotal : 0;
+
+    // ToksvigMipGenerator: the whole chain of a 2048 x 2048 RGBA8 map (host texels uploaded once, in the
+    // warm-up; the timed records reuse them), beside the CPU reference.
+    double toksvigGpuMs = 0, toksvigCpuMs = 0, lutGpuMs = 0, lutCpuMs = 0;
+    uint32_t toksvigLevels = 0;
+    {
+      std::printf("Toksvig mip chain 2048 x 2048 and specular LUT ...\n");
+      std::fflush(stdout);
+      const std::vector<std::byte> normals = bumpyNormals(2048);
+      glint::ToksvigMipGenerator mips = take(glint::ToksvigMipGenerator::create(context, benchToksvigDesc(2048)), "ToksvigMipGenerator::create");
+      toksvigLevels = mips.levelCount();
+      auto runMips = [&](bool upload) {
+        return clock.timed(2, [&](VkCommandBuffer cmd) {
+          glint::ToksvigMipRecordDesc record;
+          if (upload) record.hostPixels = normals;
+          clock.stamp(cmd, 0);
+          take(mips.record(cmd, record), "ToksvigMipGenerator::record");
+          clock.stamp(cmd, 1);
+        })[0];
+      };
+      runMips(true);
+      std::vector<double> gpuMs, cpuMs;
+      for (uint32_t r = 0; r < runs; ++r) gpuMs.push_back(runMips(false));
+      toksvigGpuMs = median(gpuMs);
+      glint::NormalDecoding decoding;
+      const glint::NormalMapPixels pixels{2048, 2048, normals};
+      const uint32_t cpuRuns = quick ? 1 : 3;
+      for (uint32_t r = 0; r < cpuRuns + 1; ++r) {
+        const Clock::time_point t = Clock::now();
+        take(glint::reference::toksvigMipChain(pixels, decoding), "reference::toksvigMipChain");
+        if (r > 0) cpuMs.push_back(secondsSince(t) * 1e3);
+      }
+      toksvigCpuMs = median(cpuMs);
+
+      glint::SpecularLutBaker lut = take(glint::SpecularLutBaker::create(context, benchLutDesc()), "SpecularLutBaker::create");
+      auto runLut = [&] {
+        return clock.timed(2, [&](VkCommandBuffer cmd) {
+          clock.stamp(cmd, 0);
+          lut.record(cmd);
+          clock.stamp(cmd, 1);
+        })[0];
+      };
+      runLut();
+      gpuMs.clear();
+      cpuMs.clear();
+      for (uint32_t r = 0; r < runs; ++r) gpuMs.push_back(runLut());
+      lutGpuMs = median(gpuMs);
+      for (uint32_t r = 0; r < runs + 1; ++r) {
+        const Clock::time_point t = Clock::now();
+        for (float s : benchLutDesc().exponents)
+          if (glint::reference::bakeTable(glint::SpecularLutLayout::warped, 128, 128, s).empty()) throw std::runtime_error("empty table");
+        if (r > 0) cpuMs.push_back(secondsSince(t) * 1e3);
+      }
+      lutCpuMs = median(cpuMs);
+    }
+
+    // The table.
+    std::printf("\nWaveSim step, GPU timestamps, median of %u runs (plain: reflective edges + damping; full: sponge edges, "
+                "obstacles, damping; bare: examples/bench/bench_bare_step.comp; CPU: glint::reference::WaveReference):\n", runs);
+    std::printf("%6s %6s | %9s %9s %9s %9s | %8s %8s | %9s %9s | %9s | %8s\n", "grid", "steps", "bare", "WaveSim", "full",
+                "CPU", "Wave/bare", "full/bare", "ms/step", "growth", "ns/cell", "B/cell");
+    std::printf("%6s %6s | %9s %9s %9s %9s | %8s %8s | %9s %9s | %9s | %8s\n", "", "", "Mcell/s", "Mcell/s", "Mcell/s",
+                "Mcell/s", "", "", "WaveSim", "vs 128^2", "WaveSim", "WaveSim");
+    for (const WaveRow& row : rows) {
+      const double growth = row.waveMsPerStep / rows[0].waveMsPerStep;
+      const double cellRatio = double(row.size) * row.size / (double(rows[0].size) * rows[0].size);
+      std::printf("%6u %6u | %9.1f %9.1f %9.1f %9.1f | %8.2f %8.2f | %9.4f %4.0fx/%-4.0f | %9.2f | %8.2f\n", row.size,
+                  row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep) * 1e-6, row.cellsPerSecond(row.waveMsPerStep) * 1e-6,
+                  row.cellsPerSecond(row.waveFullMsPerStep) * 1e-6, row.cellsPerSecond(row.cpuMsPerStep) * 1e-6, row.ratio,
+                  row.fullRatio, row.waveMsPerStep, growth, cellRatio, row.waveMsPerStep * 1e6 / (double(row.size) * row.size),
+                  double(row.waveBytes) / (double(row.size) * row.size));
+    }
+    std::printf("  (growth: time per step relative to 128^2 / cell count relative to 128^2)\n");
+    std::printf("\nseed configuration in a 1280 x 720 pond frame, median of %u frames: simulation %.3f ms + publish %.3f ms "
+                "= %.3f ms of %.2f ms (%.2f%%)  [target <= 0.5 ms, < 5%%]\n",
+                timedFrames, frameSim, framePublish, frameWater, frameTotal, 100.0 * frameShare);
+    std::printf("ToksvigMipGenerator 2048 x 2048 RGBA8, %u levels: GPU %.2f ms, CPU reference %.1f ms  [target <= 20 ms]\n",
+                toksvigLevels, toksvigGpuMs, toksvigCpuMs);
+    std::printf("SpecularLutBaker 3 exponents x 128 x 128: GPU %.3f ms, CPU reference %.2f ms  [target <= 5 ms]\n", lutGpuMs, lutCpuMs);
+    std::printf("start-up (Context + one of each object): %.2f ms  [target <= 50 ms]\n", startup.totalMs());
+
+    if (!jsonPath.empty()) {
+      std::FILE* file = std::fopen(jsonPath.c_str(), "w");
+      if (!file) throw std::runtime_error("cannot write '" + jsonPath + "'");
+      std::fprintf(file, "{\n  \"device\": %s,\n  \"driver\": %s,\n  \"lp_num_threads\": %s,\n  \"runs\": %u,\n  \"quick\": %s,\n",
+                   jsonString(gpu.deviceName()).c_str(), jsonString(gpu.driverInfo()).c_str(), jsonString(threads).c_str(),
+                   runs, quick ? "true" : "false");
+      std::fprintf(file, "  \"wave_step\": [\n");
+      for (size_t i = 0; i < rows.size(); ++i) {
+        const WaveRow& row = rows[i];
+        std::fprintf(file,
+                     "    {\"size\": %u, \"steps\": %u, \"bare_cells_per_s\": %.6g, \"wavesim_cells_per_s\": %.6g, "
+                     "\"wavesim_full_cells_per_s\": %.6g, \"cpu_reference_cells_per_s\": %.6g, \"wavesim_over_bare\": %.4f, "
+                     "\"wavesim_full_over_bare\": %.4f, \"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
+                     "\"wavesim_bytes_per_cell\": %.4f}%s\n",
+                     row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep), row.cellsPerSecond(row.waveMsPerStep),
+                     row.cellsPerSecond(row.waveFullMsPerStep), row.cellsPerSecond(row.cpuMsPerStep), row.ratio, row.fullRatio,
+                     row.waveMsPerStep, (unsigned long long)row.waveBytes,
+                     double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
+      }
+      std::fprintf(file, "  ],\n");
+      std::fprintf(file,
+                   "  \"frame\": {\"grid\": 128, \"width\": 1280, \"height\": 720, \"frames\": %u, \"simulation_ms\": %.6g, "
+                   "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g},\n",
+                   timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare);
+      std::fprintf(file, "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
+                   toksvigLevels, toksvigGpuMs, toksvigCpuMs);
+      std::fprintf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
+                   lutGpuMs, lutCpuMs);
+      std::fprintf(file,
+                   "  \"startup\": {\"context_ms\": %.6g, \"wavesim_ms\": %.6g, \"toksvig_mips_ms\": %.6g, \"specular_lut_ms\": %.6g, "
+                   "\"total_ms\": %.6g, \"first_use_ms\": %.6g, \"wavesim_128_bytes\": %llu, \"toksvig_mips_2048_bytes\": %llu, "
+                   "\"specular_lut_bytes\": %llu}\n}\n",
+                   startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
+                   startup.firstUseMs, (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
+                   (unsigned long long)startup.specularBytes);
+      if (std::fclose(file) != 0) throw std::runtime_error("cannot write '" + jsonPath + "'");
+      std::printf("wrote %s\n", jsonPath.c_str());
+    }
+    return 0;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "glint-bench: %s\n", error.what());
+    return 1;
+  }
+}
