@@ -131,3 +131,12 @@ if(TARGET glint-bake)
   glint_lut_refuses(layout "--layout spiral: must be seed or warped" --exponent 8 --layout spiral --out ${never})
   glint_lut_refuses(no_out "--out is required" --exponent 8)
 endif()
+
+# glint-bench runs (--quick) and writes JSON with every key it promises (label `bench`; no timing checks).
+if(TARGET glint-bench)
+  add_test(NAME bench.quick_json
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:glint-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/output/bench/bench.json
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output/bench)
+  set_tests_properties(bench.quick_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+endif()
