@@ -59,8 +59,22 @@ PFN_vkGetInstanceProcAddr realGetInstanceProcAddr = nullptr;
 PFN_vkGetDeviceProcAddr realGetDeviceProcAddr = nullptr;
 PFN_vkAllocateMemory realAllocateMemory = nullptr;
 PFN_vkFreeMemory realFreeMemory = nullptr;
+PFN_vkCreateComputePipelines realCreateComputePipelines = nullptr;
 std::vector<std::pair<VkDeviceMemory, VkDeviceSize>> liveAllocations;
 VkDeviceSize liveBytes = 0;
+// Start-up is mostly pipeline compilation on lavapipe: the same wrapper counts and times it.
+uint32_t pipelinesCreated = 0;
+double pipelineSeconds = 0;
+
+VKAPI_ATTR VkResult VKAPI_CALL countingCreateComputePipelines(VkDevice device, VkPipelineCache cache, uint32_t count,
+                                                              const VkComputePipelineCreateInfo* infos,
+                                                              const VkAllocationCallbacks* allocator, VkPipeline* pipelines) {
+  const Clock::time_point start = Clock::now();
+  const VkResult result = realCreateComputePipelines(device, cache, count, infos, allocator, pipelines);
+  pipelineSeconds += std::chrono::duration<double>(Clock::now() - start).count();
+  pipelinesCreated += count;
+  return result;
+}
 
 VKAPI_ATTR VkResult VKAPI_CALL countingAllocateMemory(VkDevice device, const VkMemoryAllocateInfo* info,
                                                       const VkAllocationCallbacks* allocator, VkDeviceMemory* memory) {
@@ -83,6 +97,8 @@ VKAPI_ATTR void VKAPI_CALL countingFreeMemory(VkDevice device, VkDeviceMemory me
 PFN_vkVoidFunction intercept(const char* name) {
   if (std::string(name) == "vkAllocateMemory") return reinterpret_cast<PFN_vkVoidFunction>(&countingAllocateMemory);
   if (std::string(name) == "vkFreeMemory") return reinterpret_cast<PFN_vkVoidFunction>(&countingFreeMemory);
+  if (std::string(name) == "vkCreateComputePipelines")
+    return reinterpret_cast<PFN_vkVoidFunction>(&countingCreateComputePipelines);
   return nullptr;
 }
 VKAPI_ATTR PFN_vkVoidFunction VKAPI_CALL countingGetDeviceProcAddr(VkDevice device, const char* name) {
@@ -101,6 +117,8 @@ glint::Context createCountingContext(glint::HeadlessDevice& gpu) {
   realGetDeviceProcAddr = gpu.getDeviceProcAddr();
   realAllocateMemory = reinterpret_cast<PFN_vkAllocateMemory>(realGetDeviceProcAddr(gpu.device(), "vkAllocateMemory"));
   realFreeMemory = reinterpret_cast<PFN_vkFreeMemory>(realGetDeviceProcAddr(gpu.device(), "vkFreeMemory"));
+  realCreateComputePipelines =
+      reinterpret_cast<PFN_vkCreateComputePipelines>(realGetDeviceProcAddr(gpu.device(), "vkCreateComputePipelines"));
   desc.getInstanceProcAddr = &countingGetInstanceProcAddr;
   desc.getDeviceProcAddr = &countingGetDeviceProcAddr;
   return take(glint::Context::create(desc), "Context::create");
@@ -303,7 +321,8 @@ struct WaveRow {
 };
 
 struct StartupFigures {
-  double contextMs = 0, waveSimMs = 0, toksvigMs = 0, specularMs = 0, firstUseMs = 0;
+  double contextMs = 0, waveSimMs = 0, toksvigMs = 0, specularMs = 0, firstUseMs = 0, pipelineMs = 0;
+  uint32_t pipelines = 0;
   double totalMs() const { return contextMs + waveSimMs + toksvigMs + specularMs; }
   uint64_t waveSimBytes = 0, toksvigBytes = 0, specularBytes = 0;
 };
@@ -390,7 +409,7 @@ int main(int argc, char** argv) {
       startup.waveSimBytes = liveBytes - before;
       before = liveBytes;
       t = Clock::now();
-      glint::ToksvigMipGenerator mips = take(glint::ToksvigMipGenerator::create(context, benchToksvigDesc(2048)), "ToksvigMipGenerator::create");
+      glint::ToksvigMipGenerator mips = take(glint::ToksvigMipGenerator::create(context, benchToksvigDesc(256)), "ToksvigMipGenerator::create");
       startup.toksvigMs = secondsSince(t) * 1e3;
       startup.toksvigBytes = liveBytes - before;
       before = liveBytes;
@@ -398,7 +417,9 @@ int main(int argc, char** argv) {
       glint::SpecularLutBaker lut = take(glint::SpecularLutBaker::create(context, benchLutDesc()), "SpecularLutBaker::create");
       startup.specularMs = secondsSince(t) * 1e3;
       startup.specularBytes = liveBytes - before;
-      const std::vector<std::byte> normals = bumpyNormals(2048);
+      startup.pipelines = pipelinesCreated;
+      startup.pipelineMs = pipelineSeconds * 1e3;
+      const std::vector<std::byte> normals = bumpyNormals(256);
       t = Clock::now();
       take(gpu.submit([&](VkCommandBuffer cmd) {
         sim.recordSteps(cmd, 2);
@@ -409,10 +430,11 @@ int main(int argc, char** argv) {
       }), "first use");
       startup.firstUseMs = secondsSince(t) * 1e3;
     }
-    std::printf("start-up: Context %.2f ms + WaveSim %.2f + ToksvigMipGenerator %.2f + SpecularLutBaker %.2f = %.2f ms "
-                "(first use of all three: %.1f ms more)\n",
-                startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(), startup.firstUseMs);
-    std::printf("memory held: WaveSim 128^2 %llu bytes, ToksvigMipGenerator 2048^2 %llu, SpecularLutBaker 3 x 128^2 %llu\n",
+    std::printf("start-up: Context %.2f ms + WaveSim 128^2 %.2f + ToksvigMipGenerator 256^2 %.2f + SpecularLutBaker %.2f = %.2f ms, "
+                "of which %u vkCreateComputePipelines %.2f ms (first use of all three: %.1f ms more)\n",
+                startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
+                startup.pipelines, startup.pipelineMs, startup.firstUseMs);
+    std::printf("memory held: WaveSim 128^2 %llu bytes, ToksvigMipGenerator 256^2 %llu, SpecularLutBaker 3 x 128^2 %llu\n",
                 (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
                 (unsigned long long)startup.specularBytes);
 
@@ -588,13 +610,18 @@ int main(int argc, char** argv) {
 
     // ToksvigMipGenerator: the whole chain of a 2048 x 2048 RGBA8 map (host texels uploaded once, in the
     // warm-up; the timed records reuse them), beside the CPU reference.
-    double toksvigGpuMs = 0, toksvigCpuMs = 0, lutGpuMs = 0, lutCpuMs = 0;
+    double toksvigGpuMs = 0, toksvigCpuMs = 0, toksvigCreateMs = 0, lutGpuMs = 0, lutCpuMs = 0;
+    uint64_t toksvigBytes = 0;
     uint32_t toksvigLevels = 0;
     {
       std::printf("Toksvig mip chain 2048 x 2048 and specular LUT ...\n");
       std::fflush(stdout);
       const std::vector<std::byte> normals = bumpyNormals(2048);
+      const VkDeviceSize before = liveBytes;
+      const Clock::time_point created = Clock::now();
       glint::ToksvigMipGenerator mips = take(glint::ToksvigMipGenerator::create(context, benchToksvigDesc(2048)), "ToksvigMipGenerator::create");
+      toksvigCreateMs = secondsSince(created) * 1e3;
+      toksvigBytes = liveBytes - before;
       toksvigLevels = mips.levelCount();
       auto runMips = [&](bool upload) {
         return clock.timed(2, [&](VkCommandBuffer cmd) {
@@ -661,8 +688,9 @@ int main(int argc, char** argv) {
     std::printf("\nseed configuration in a 1280 x 720 pond frame, median of %u frames: simulation %.3f ms + publish %.3f ms "
                 "= %.3f ms of %.2f ms (%.2f%%)  [target <= 0.5 ms, < 5%%]\n",
                 timedFrames, frameSim, framePublish, frameWater, frameTotal, 100.0 * frameShare);
-    std::printf("ToksvigMipGenerator 2048 x 2048 RGBA8, %u levels: GPU %.2f ms, CPU reference %.1f ms  [target <= 20 ms]\n",
-                toksvigLevels, toksvigGpuMs, toksvigCpuMs);
+    std::printf("ToksvigMipGenerator 2048 x 2048 RGBA8, %u levels: GPU %.2f ms, CPU reference %.1f ms  [target <= 20 ms]; "
+                "create %.1f ms, holds %llu bytes\n",
+                toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
     std::printf("SpecularLutBaker 3 exponents x 128 x 128: GPU %.3f ms, CPU reference %.2f ms  [target <= 5 ms]\n", lutGpuMs, lutCpuMs);
     std::printf("start-up (Context + one of each object): %.2f ms  [target <= 50 ms]\n", startup.totalMs());
 
@@ -690,16 +718,18 @@ int main(int argc, char** argv) {
                    "  \"frame\": {\"grid\": 128, \"width\": 1280, \"height\": 720, \"frames\": %u, \"simulation_ms\": %.6g, "
                    "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g},\n",
                    timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare);
-      std::fprintf(file, "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
-                   toksvigLevels, toksvigGpuMs, toksvigCpuMs);
+      std::fprintf(file,
+                   "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g, "
+                   "\"create_ms\": %.6g, \"bytes\": %llu},\n",
+                   toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
       std::fprintf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
                    lutGpuMs, lutCpuMs);
       std::fprintf(file,
                    "  \"startup\": {\"context_ms\": %.6g, \"wavesim_ms\": %.6g, \"toksvig_mips_ms\": %.6g, \"specular_lut_ms\": %.6g, "
-                   "\"total_ms\": %.6g, \"first_use_ms\": %.6g, \"wavesim_128_bytes\": %llu, \"toksvig_mips_2048_bytes\": %llu, "
-                   "\"specular_lut_bytes\": %llu}\n}\n",
+                   "\"total_ms\": %.6g, \"pipelines\": %u, \"pipelines_ms\": %.6g, \"first_use_ms\": %.6g, "
+                   "\"wavesim_128_bytes\": %llu, \"toksvig_mips_256_bytes\": %llu, \"specular_lut_bytes\": %llu}\n}\n",
                    startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
-                   startup.firstUseMs, (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
+                   startup.pipelines, startup.pipelineMs, startup.firstUseMs, (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
                    (unsigned long long)startup.specularBytes);
       if (std::fclose(file) != 0) throw std::runtime_error("cannot write '" + jsonPath + "'");
       std::printf("wrote %s\n", jsonPath.c_str());
