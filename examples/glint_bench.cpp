@@ -320,6 +320,12 @@ struct WaveRow {
   double cellsPerSecond(double msPerStep) const { return msPerStep > 0 ? double(size) * size / (msPerStep * 1e-3) : 0; }
 };
 
+struct ToksvigVariant {
+  glint::MipPath path = glint::MipPath::singlePass;
+  uint32_t blockSide = 0;
+  double pipelineMs = 0, gpuMs = 0;
+};
+
 struct StartupFigures {
   double contextMs = 0, waveSimMs = 0, toksvigMs = 0, specularMs = 0, firstUseMs = 0, pipelineMs = 0;
   uint32_t pipelines = 0;
@@ -612,6 +618,7 @@ int main(int argc, char** argv) {
     // warm-up; the timed records reuse them), beside the CPU reference.
     double toksvigGpuMs = 0, toksvigCpuMs = 0, toksvigCreateMs = 0, lutGpuMs = 0, lutCpuMs = 0;
     uint64_t toksvigBytes = 0;
+    std::vector<ToksvigVariant> toksvigVariants;
     uint32_t toksvigLevels = 0;
     {
       std::printf("Toksvig mip chain 2048 x 2048 and specular LUT ...\n");
@@ -645,6 +652,32 @@ int main(int argc, char** argv) {
         if (r > 0) cpuMs.push_back(secondsSince(t) * 1e3);
       }
       toksvigCpuMs = median(cpuMs);
+
+      // The generator's variants side by side: pipeline compilation (start-up) against the chain's time.
+      for (const ToksvigVariant& variant : {ToksvigVariant{glint::MipPath::singlePass, 4}, ToksvigVariant{glint::MipPath::singlePass, 8},
+                                            ToksvigVariant{glint::MipPath::singlePass, 16}, ToksvigVariant{glint::MipPath::perLevel, 0}}) {
+        ToksvigVariant row = variant;
+        glint::ToksvigMipGeneratorDesc desc = benchToksvigDesc(2048);
+        desc.path = row.path;
+        desc.singlePassBlockSide = row.blockSide;
+        const double compiledBefore = pipelineSeconds;
+        glint::ToksvigMipGenerator generator = take(glint::ToksvigMipGenerator::create(context, desc), "ToksvigMipGenerator::create");
+        row.pipelineMs = (pipelineSeconds - compiledBefore) * 1e3;
+        auto run = [&](bool upload) {
+          return clock.timed(2, [&](VkCommandBuffer cmd) {
+            glint::ToksvigMipRecordDesc record;
+            if (upload) record.hostPixels = normals;
+            clock.stamp(cmd, 0);
+            take(generator.record(cmd, record), "ToksvigMipGenerator::record");
+            clock.stamp(cmd, 1);
+          })[0];
+        };
+        run(true);
+        std::vector<double> variantMs;
+        for (uint32_t r = 0; r < runs; ++r) variantMs.push_back(run(false));
+        row.gpuMs = median(variantMs);
+        toksvigVariants.push_back(row);
+      }
 
       glint::SpecularLutBaker lut = take(glint::SpecularLutBaker::create(context, benchLutDesc()), "SpecularLutBaker::create");
       auto runLut = [&] {
@@ -691,6 +724,9 @@ int main(int argc, char** argv) {
     std::printf("ToksvigMipGenerator 2048 x 2048 RGBA8, %u levels: GPU %.2f ms, CPU reference %.1f ms  [target <= 20 ms]; "
                 "create %.1f ms, holds %llu bytes\n",
                 toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
+    for (const ToksvigVariant& v : toksvigVariants)
+      std::printf("  %-10s (block side %2u): chain %.2f ms, pipeline compilation %.1f ms\n",
+                  v.path == glint::MipPath::singlePass ? "singlePass" : "perLevel", v.blockSide, v.gpuMs, v.pipelineMs);
     std::printf("SpecularLutBaker 3 exponents x 128 x 128: GPU %.3f ms, CPU reference %.2f ms  [target <= 5 ms]\n", lutGpuMs, lutCpuMs);
     std::printf("start-up (Context + one of each object): %.2f ms  [target <= 50 ms]\n", startup.totalMs());
 
@@ -722,6 +758,14 @@ int main(int argc, char** argv) {
                    "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g, "
                    "\"create_ms\": %.6g, \"bytes\": %llu},\n",
                    toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
+      std::fprintf(file, "  \"toksvig_variants\": [\n");
+      for (size_t i = 0; i < toksvigVariants.size(); ++i) {
+        const ToksvigVariant& v = toksvigVariants[i];
+        std::fprintf(file, "    {\"path\": %s, \"block_side\": %u, \"gpu_ms\": %.6g, \"pipeline_ms\": %.6g}%s\n",
+                     v.path == glint::MipPath::singlePass ? "\"singlePass\"" : "\"perLevel\"", v.blockSide, v.gpuMs,
+                     v.pipelineMs, i + 1 < toksvigVariants.size() ? "," : "");
+      }
+      std::fprintf(file, "  ],\n");
       std::fprintf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
                    lutGpuMs, lutCpuMs);
       std::fprintf(file,
