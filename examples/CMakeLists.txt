@@ -74,3 +74,12 @@ if(TARGET glint::io)
   target_compile_definitions(glint-toksvig-compare PRIVATE
     GLINT_DEFAULT_NORMAL_MAP="${CMAKE_CURRENT_SOURCE_DIR}/data/normals/pmndrs_normals_0001.png")
 endif()
+# glint-bench: timings of every part beside a bare stencil shader and the CPU references (README
+# "Performance"). It times a full pond frame, so it links the pond library.
+glint_embed_shaders(
+  TARGET bench_shaders
+  NAMESPACE glint::spirv
+  SOURCES bench/bench_bare_step.comp
+)
+add_executable(glint-bench glint_bench.cpp)
+target_link_libraries(glint-bench PRIVATE pond bench_shaders glint::glint CLI11::CLI11)
