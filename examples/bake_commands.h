@@ -1,12 +1,14 @@
-// glint-bake's subcommands, one registration function each (bake_<name>.cpp). Each adds its
-// subcommand to the app and, when that subcommand runs, stores its exit code in `exitCode`.
+// The subcommands of glint-bake, each in its own file; examples/glint_bake.cpp dispatches to them.
+//
+// Each add*Command adds its subcommand to the app with a callback that does the work. A callback that
+// fails prints one line to stderr ("glint-bake <command>: ...") and throws CLI::RuntimeError(exit code),
+// which the dispatcher turns into the process's exit code without printing anything more.
 #pragma once
 
 #include <CLI/CLI.hpp>
 
-namespace glint::bake {
+// glint-bake lut: the Toksvig specular lookup table (SpecularLutBaker), one subimage per exponent.
+void addLutCommand(CLI::App& app);
 
-// glint-bake mips: a normal map's Toksvig mip chain (and derived maps) into EXR files.
-void addMipsCommand(CLI::App& app, int& exitCode);
-
-}  // namespace glint::bake
+// glint-bake mips: a normal map's Toksvig mip chain (ToksvigMipGenerator), and its factor and GGX chains.
+void addMipsCommand(CLI::App& app);

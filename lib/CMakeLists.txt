@@ -1,10 +1,15 @@
 # glint::glint, the core: Vulkan headers and GLM, never the loader, never OpenImageIO.
 add_library(glint STATIC
   context.cpp
+  grid_mesh.cpp
   headless.cpp
   pipelines.cpp
+  reference_wave.cpp
+  reference_specular_lut.cpp
   resources.cpp
+  specular_lut.cpp
   vulkan_functions.cpp
+  wave_sim.cpp
 )
 target_sources(glint PRIVATE normal_map.cpp reference/toksvig_mips.cpp toksvig_mip_generator.cpp)
 add_library(glint::glint ALIAS glint)

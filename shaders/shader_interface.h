@@ -22,6 +22,88 @@ struct SelfTestConstants {
   float offset;
 };
 
+// ---- WaveSim (lib/wave_sim.cpp, shaders/wave_*.comp) ----
+// Edge modes, as glint::WaveBoundary.
+GLINT_CONST uint kWaveBoundaryReflective = 0;
+GLINT_CONST uint kWaveBoundaryFixed = 1;
+GLINT_CONST uint kWaveBoundaryPeriodic = 2;
+GLINT_CONST uint kWaveBoundaryAbsorbing = 3;
+GLINT_CONST uint kWaveBoundarySponge = 4;
+// Workgroup edge of every wave pass (a specialization constant, so this is only the default).
+GLINT_CONST uint kWaveGroupSize = 16;
+
+// Specialization constant ids shared by the wave passes.
+GLINT_CONST uint kWaveSpecGroupX = 0;
+GLINT_CONST uint kWaveSpecGroupY = 1;
+GLINT_CONST uint kWaveSpecWidth = 2;
+GLINT_CONST uint kWaveSpecHeight = 3;
+GLINT_CONST uint kWaveSpecEdgeXMin = 4;
+GLINT_CONST uint kWaveSpecEdgeXMax = 5;
+GLINT_CONST uint kWaveSpecEdgeYMin = 6;
+GLINT_CONST uint kWaveSpecEdgeYMax = 7;
+GLINT_CONST uint kWaveSpecSpongeWidth = 8;
+GLINT_CONST uint kWaveSpecObstacles = 9;
+GLINT_CONST uint kWaveSpecCountNonFinite = 10;
+
+struct WaveStepConstants {
+  float courantSquared;          // k
+  float dampingPerStep;          // d
+  float murCoefficient;          // (C - 1) / (C + 1), C = sqrt(k)
+  float murDiagonalCoefficient;  // the same with C / sqrt(2), for corners between two absorbing edges
+  float spongeStrength;
+  float spongeInverseWidth;      // 1 / spongeWidth, multiplied rather than divided so CPU and GPU agree
+};
+
+struct WaveDisturbConstants {
+  int originX;  // the dispatch covers [origin, origin + size) of the grid
+  int originY;
+  uint sizeX;
+  uint sizeY;
+  uint firstFootprint;  // into the footprint ring buffer
+  uint footprintCount;
+  uint blend;           // 1: add the blend image's red channel and clear it
+  uint obstacles;       // 1: zero obstacle cells (and add nothing there)
+};
+
+// One footprint in the ring buffer (std430: eight floats, no padding surprises).
+struct WaveFootprintData {
+  float x;
+  float y;
+  float cosHeading;
+  float sinHeading;
+  float inverseRadiusX;
+  float inverseRadiusY;
+  float scale;
+  float unused;
+};
+
+// The test probe of shaders/include/glint/water_surface.glsl (test_water_surface_probe.comp).
+struct WaveSurfaceProbeConstants {
+  uint width;
+  uint height;
+  float worldSizeX;
+  float worldSizeY;
+  float heightScale;
+};
+
+// ---- specular LUT bake (SpecularLutBaker; one dispatch per layer) ----
+GLINT_CONST uint kSpecularLutGroupSize = 8;
+GLINT_CONST uint kSpecularLutLayoutSeed = 0;    // the specialization constant's values
+GLINT_CONST uint kSpecularLutLayoutWarped = 1;
+struct SpecularLutBakeConstants {
+  uint width;
+  uint height;
+  uint layer;
+  float exponent;
+};
+
+// ---- the GLSL Toksvig and LUT functions under test (tests/test_specular_lut.cpp) ----
+GLINT_CONST uint kToksvigFunctionsGroupSize = 64;
+GLINT_CONST uint kToksvigFunctionsOutputs = 15;  // floats per case
+struct ToksvigFunctionsConstants {
+  uint count;
+};
+
 // ---- Toksvig mip generator (toksvig_mips_*.comp) ----
 GLINT_CONST uint kToksvigMipGroupSize = 16;  // the per-level path's workgroups: 16 x 16 invocations
 GLINT_CONST uint kToksvigMipMaxLevels = 16;  // a 32768 x 32768 chain; every per-level array has this many views

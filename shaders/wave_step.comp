@@ -1,0 +1,112 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shader_interface.h"
+#include "wave_common.glsl"
+
+// One Verlet step of the wave equation (REFERENCE.md 1.1), one invocation per cell, in ONE dispatch for
+// every boundary mode. Reads h (heightNow) and each cell's own h_prev, and writes h_new over h_prev:
+// no invocation reads a texel of heightPrev that another one writes. A cell on an absorbing edge is
+// written by its inward neighbour, which alone knows that neighbour's new height (Mur's rule needs
+// it), so the edge cell's own invocation returns at once and never touches heightPrev.
+// Mirrors glint::reference::WaveReference::step operation by operation.
+
+layout(constant_id = kWaveSpecSpongeWidth) const int kSpongeWidth = 1;
+layout(constant_id = kWaveSpecObstacles) const bool kObstacles = false;
+// Only the first step of a record counts non-finite heights: bad values enter h only between records
+// (disturbances, uploads, outside writes), and every step's output is finite, so the later steps of a
+// record would count nothing; skipping the test and its atomic there saves about a tenth of a step.
+layout(constant_id = kWaveSpecCountNonFinite) const bool kCountNonFinite = true;
+
+layout(binding = 0, r32f) uniform readonly image2D heightNow;
+layout(binding = 1, r32f) uniform image2D heightPrev;
+layout(binding = 2, r8ui) uniform readonly uimage2D obstacles;
+layout(binding = 3, std430) buffer Guard { uint nonFiniteCells; } guard;
+layout(push_constant) uniform Block { WaveStepConstants pc; };
+
+const bool kAbsXMin = kEdgeXMin == kWaveBoundaryAbsorbing;
+const bool kAbsXMax = kEdgeXMax == kWaveBoundaryAbsorbing;
+const bool kAbsYMin = kEdgeYMin == kWaveBoundaryAbsorbing;
+const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
+const bool kAnySponge = kEdgeXMin == kWaveBoundarySponge || kEdgeXMax == kWaveBoundarySponge ||
+                        kEdgeYMin == kWaveBoundarySponge || kEdgeYMax == kWaveBoundarySponge;
+
+bool isObstacle(ivec2 p) { return kObstacles && imageLoad(obstacles, p).r != 0u; }
+
+// The four neighbours with the edge rule applied by selects on specialization constants rather than
+// by branches, so every invocation runs the same few instructions: an edge clamps (reflective, and
+// the ghost of fixed, which then reads 0) or wraps (periodic).
+int neighbourIndex(int i, int size, bool below, uint mode) {
+  if (below) return mode == kWaveBoundaryPeriodic ? (i < 0 ? size - 1 : i) : max(i, 0);
+  return mode == kWaveBoundaryPeriodic ? (i >= size ? 0 : i) : min(i, size - 1);
+}
+
+void spongeBand(uint mode, int distance, inout float sigma) {
+  if (mode != kWaveBoundarySponge || distance >= kSpongeWidth) return;
+  float t = float(kSpongeWidth - distance) * pc.spongeInverseWidth;
+  sigma = min(sigma, 1.0 - pc.spongeStrength * (t * t));
+}
+
+float spongeFactor(ivec2 p) {
+  float sigma = 1.0;
+  spongeBand(kEdgeXMin, p.x, sigma);
+  spongeBand(kEdgeXMax, kWidth - 1 - p.x, sigma);
+  spongeBand(kEdgeYMin, p.y, sigma);
+  spongeBand(kEdgeYMax, kHeight - 1 - p.y, sigma);
+  return sigma;
+}
+
+float updateCell(ivec2 p, float hc) {
+  if (kCountNonFinite && !waveFinite(hc)) atomicAdd(guard.nonFiniteCells, 1u);
+  if (isObstacle(p)) return 0.0;
+  float hp = imageLoad(heightPrev, p).r;
+  float left = imageLoad(heightNow, ivec2(neighbourIndex(p.x - 1, kWidth, true, kEdgeXMin), p.y)).r;
+  float right = imageLoad(heightNow, ivec2(neighbourIndex(p.x + 1, kWidth, false, kEdgeXMax), p.y)).r;
+  float down = imageLoad(heightNow, ivec2(p.x, neighbourIndex(p.y - 1, kHeight, true, kEdgeYMin))).r;
+  float up = imageLoad(heightNow, ivec2(p.x, neighbourIndex(p.y + 1, kHeight, false, kEdgeYMax))).r;
+  if (kEdgeXMin == kWaveBoundaryFixed && p.x == 0) left = 0.0;
+  if (kEdgeXMax == kWaveBoundaryFixed && p.x == kWidth - 1) right = 0.0;
+  if (kEdgeYMin == kWaveBoundaryFixed && p.y == 0) down = 0.0;
+  if (kEdgeYMax == kWaveBoundaryFixed && p.y == kHeight - 1) up = 0.0;
+  float sum = ((left + right) + down) + up;
+  float laplacian = sum - 4.0 * hc;
+  float v = (hc - hp) + pc.courantSquared * laplacian;
+  v *= pc.dampingPerStep;
+  if (kAnySponge) v *= spongeFactor(p);
+  float hn = hc + v;
+  return waveFinite(hn) ? hn : 0.0;
+}
+
+void writeMurCell(ivec2 edge, float hIn, float inNew, float coefficient) {
+  float hEdge = imageLoad(heightNow, edge).r;
+  if (kCountNonFinite && !waveFinite(hEdge)) atomicAdd(guard.nonFiniteCells, 1u);
+  float value = 0.0;
+  if (!isObstacle(edge)) {
+    value = hIn + coefficient * (inNew - hEdge);
+    if (!waveFinite(value)) value = 0.0;
+  }
+  imageStore(heightPrev, edge, vec4(value));
+}
+
+void main() {
+  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
+  if (!insideGrid(p)) return;
+  bool murCell = (kAbsXMin && p.x == 0) || (kAbsXMax && p.x == kWidth - 1) || (kAbsYMin && p.y == 0) ||
+                 (kAbsYMax && p.y == kHeight - 1);
+  if (murCell) return;  // written by its inward neighbour below
+
+  float hc = imageLoad(heightNow, p).r;
+  float hn = updateCell(p, hc);
+  imageStore(heightPrev, p, vec4(hn));
+
+  if (kAbsXMin && p.x == 1) writeMurCell(ivec2(0, p.y), hc, hn, pc.murCoefficient);
+  if (kAbsXMax && p.x == kWidth - 2) writeMurCell(ivec2(kWidth - 1, p.y), hc, hn, pc.murCoefficient);
+  if (kAbsYMin && p.y == 1) writeMurCell(ivec2(p.x, 0), hc, hn, pc.murCoefficient);
+  if (kAbsYMax && p.y == kHeight - 2) writeMurCell(ivec2(p.x, kHeight - 1), hc, hn, pc.murCoefficient);
+  if (kAbsXMin && kAbsYMin && p.x == 1 && p.y == 1) writeMurCell(ivec2(0, 0), hc, hn, pc.murDiagonalCoefficient);
+  if (kAbsXMax && kAbsYMin && p.x == kWidth - 2 && p.y == 1)
+    writeMurCell(ivec2(kWidth - 1, 0), hc, hn, pc.murDiagonalCoefficient);
+  if (kAbsXMin && kAbsYMax && p.x == 1 && p.y == kHeight - 2)
+    writeMurCell(ivec2(0, kHeight - 1), hc, hn, pc.murDiagonalCoefficient);
+  if (kAbsXMax && kAbsYMax && p.x == kWidth - 2 && p.y == kHeight - 2)
+    writeMurCell(ivec2(kWidth - 1, kHeight - 1), hc, hn, pc.murDiagonalCoefficient);
+}
