@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <map>
 #include <memory>
 #include <optional>
@@ -26,9 +27,9 @@
 
 #include "bake_commands.h"
 
-namespace glint::bake {
-
 namespace {
+
+using namespace glint;
 
 struct MipsOptions {
   std::string input;
@@ -259,7 +260,8 @@ std::vector<io::FloatImage> toImages(const Chains& chains) {
   return images;
 }
 
-int runMips(const MipsOptions& options) {
+// Bakes; a failure prints one line and throws CLI::RuntimeError (bake_commands.h).
+void runMips(const MipsOptions& options) {
   try {
     if (!options.roughnessOutput.empty() && (options.baseRoughness >= 0.0f) == !options.roughnessMap.empty())
       throw Failure{"--roughness needs one of --base-roughness and --roughness-map"};
@@ -292,16 +294,18 @@ int runMips(const MipsOptions& options) {
       orFail(io::writeSubimages(options.roughnessOutput, alpha));
       progress(options, "wrote '" + options.roughnessOutput + "' (GGX alpha' in Y)");
     }
-    return 0;
   } catch (const Failure& failure) {
     std::fprintf(stderr, "glint-bake mips: %s\n", failure.message.c_str());
-    return 1;
+    throw CLI::RuntimeError(1);
+  } catch (const std::exception& error) {  // OpenImageIO or the standard library, e.g. out of memory
+    std::fprintf(stderr, "glint-bake mips: %s\n", error.what());
+    throw CLI::RuntimeError(1);
   }
 }
 
 }  // namespace
 
-void addMipsCommand(CLI::App& app, int& exitCode) {
+void addMipsCommand(CLI::App& app) {
   auto options = std::make_shared<MipsOptions>();
   CLI::App* mips = app.add_subcommand(
       "mips",
@@ -341,7 +345,5 @@ void addMipsCommand(CLI::App& app, int& exitCode) {
   mips->add_flag("--validate", options->validate, "run with the Khronos validation layer; any message fails");
   mips->add_option("--time", options->timeRuns, "also time N more runs of the GPU chain beside the CPU reference");
   mips->add_flag("--quiet", options->quiet, "print nothing but errors");
-  mips->callback([options, &exitCode] { exitCode = runMips(*options); });
+  mips->callback([options] { runMips(*options); });
 }
-
-}  // namespace glint::bake
