@@ -305,7 +305,9 @@ void runMips(const MipsOptions& options) {
 
 }  // namespace
 
-void addMipsCommand(CLI::App& app) {
+namespace glint::bake {
+
+void addMipsCommand(CLI::App& app, int& exitCode) {
   auto options = std::make_shared<MipsOptions>();
   CLI::App* mips = app.add_subcommand(
       "mips",
@@ -345,5 +347,14 @@ void addMipsCommand(CLI::App& app) {
   mips->add_flag("--validate", options->validate, "run with the Khronos validation layer; any message fails");
   mips->add_option("--time", options->timeRuns, "also time N more runs of the GPU chain beside the CPU reference");
   mips->add_flag("--quiet", options->quiet, "print nothing but errors");
-  mips->callback([options] { runMips(*options); });
+  // runMips has printed its one line when it throws; the exit code is what is left to report.
+  mips->callback([options, &exitCode] {
+    try {
+      runMips(*options);
+    } catch (const CLI::RuntimeError& failed) {
+      exitCode = failed.get_exit_code();
+    }
+  });
 }
+
+}  // namespace glint::bake

@@ -135,41 +135,58 @@ if(TARGET glint-bake)
   glint_lut_refuses(no_out "--out is required" --exponent 8)
 endif()
 
-# glint-bake mips on the real maps (GPU with validation, CPU reference, both GPU paths), and its errors:
-# one line on stderr and a non-zero exit. Outputs go to the build tree.
+# glint-bake mips on the real maps: the GPU bake (with validation) and the CPU reference bake of the
+# same map agree level by level; bad input is refused with one line. Outputs go to the build tree.
 if(TARGET glint-bake)
-  set(GLINT_BAKE_OUT ${CMAKE_CURRENT_BINARY_DIR}/output/bake)
+  add_executable(check_mips_files check_mips_files.cpp)
+  target_link_libraries(check_mips_files PRIVATE glint::glint glint::io)
+  set(GLINT_MIPS_OUT ${CMAKE_CURRENT_BINARY_DIR}/output/tools)
   set(GLINT_NORMALS ${PROJECT_SOURCE_DIR}/examples/data/normals)
-  file(MAKE_DIRECTORY ${GLINT_BAKE_OUT})
-  # glint_bake_test(<name> success|failure [OUTPUTS files...] ARGS args...)
-  function(glint_bake_test name expect)
-    cmake_parse_arguments(ARG "" "" "OUTPUTS;ARGS" ${ARGN})
-    list(JOIN ARG_ARGS "|" args)
-    list(JOIN ARG_OUTPUTS "|" outputs)
-    add_test(NAME tools.bake_mips.${name}
-      COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:glint-bake> "-DARGS=${args}" "-DOUTPUTS=${outputs}"
-              -DEXPECT=${expect} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tool.cmake)
-    set_tests_properties(tools.bake_mips.${name} PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+  file(MAKE_DIRECTORY ${GLINT_MIPS_OUT})
+  # glint_mips_bakes(<name> <map> <arguments>...): GPU and CPU bakes of <map>, then their comparison.
+  function(glint_mips_bakes name map)
+    set(test tools.bake_mips.${name})
+    foreach(where gpu cpu)
+      set(cpu_flag)
+      if(where STREQUAL "cpu")
+        set(cpu_flag --cpu)
+      endif()
+      add_test(NAME ${test}.${where}
+        COMMAND glint-bake mips ${GLINT_NORMALS}/${map} --out ${GLINT_MIPS_OUT}/${name}_${where}.exr
+                --roughness ${GLINT_MIPS_OUT}/${name}_${where}_alpha.exr ${ARGN} ${cpu_flag})
+      set_tests_properties(${test}.${where} PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
+                           FIXTURES_SETUP ${test}.${where} FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+    endforeach()
+    add_test(NAME ${test}.gpu_matches_cpu
+      COMMAND ${CMAKE_COMMAND} -E chdir ${GLINT_MIPS_OUT} sh -c
+              "$<TARGET_FILE:check_mips_files> ${name}_gpu.exr ${name}_cpu.exr && $<TARGET_FILE:check_mips_files> ${name}_gpu_alpha.exr ${name}_cpu_alpha.exr")
+    set_tests_properties(${test}.gpu_matches_cpu PROPERTIES LABELS tools
+                         FIXTURES_REQUIRED "${test}.gpu;${test}.cpu")
   endfunction()
-  glint_bake_test(help success ARGS mips --help)
-  glint_bake_test(gpu success OUTPUTS ${GLINT_BAKE_OUT}/0001.exr ${GLINT_BAKE_OUT}/0001_alpha.exr
-    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out ${GLINT_BAKE_OUT}/0001.exr --exponent 64
-         --roughness ${GLINT_BAKE_OUT}/0001_alpha.exr --base-roughness 0.3 --validate)
-  glint_bake_test(gpu_per_level success OUTPUTS ${GLINT_BAKE_OUT}/0020.exr ${GLINT_BAKE_OUT}/0020_alpha.exr
-    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0020.png --out ${GLINT_BAKE_OUT}/0020.exr --path per-level
-         --green directx --no-renormalize --roughness ${GLINT_BAKE_OUT}/0020_alpha.exr
-         --roughness-map ${GLINT_NORMALS}/pmndrs_normals_0008.png --roughness-channel 2 --validate)
-  glint_bake_test(cpu success OUTPUTS ${GLINT_BAKE_OUT}/0007_cpu.exr ${GLINT_BAKE_OUT}/0007_cpu_alpha.exr
-    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0007.png --out ${GLINT_BAKE_OUT}/0007_cpu.exr --cpu --exponent 32
-         --roughness ${GLINT_BAKE_OUT}/0007_cpu_alpha.exr --base-roughness 0.5 --quiet)
-  glint_bake_test(missing_input failure ARGS mips ${GLINT_BAKE_OUT}/no_such_map.png --out ${GLINT_BAKE_OUT}/x.exr)
-  glint_bake_test(not_an_image failure ARGS mips ${GLINT_NORMALS}/README.md --out ${GLINT_BAKE_OUT}/x.exr)
-  glint_bake_test(bad_encoding failure ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out x.exr --encoding rgb9)
-  glint_bake_test(unsuited_encoding failure
-    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out ${GLINT_BAKE_OUT}/x.exr --encoding rg16)
-  glint_bake_test(roughness_without_base failure
-    ARGS mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out ${GLINT_BAKE_OUT}/x.exr --roughness ${GLINT_BAKE_OUT}/r.exr)
-  glint_bake_test(no_subcommand failure ARGS --out x.exr)
+  glint_mips_bakes(stucco pmndrs_normals_0001.png --exponent 64 --base-roughness 0.3 --validate)
+  glint_mips_bakes(waves_per_level pmndrs_normals_0007.png --path per-level --green directx --no-renormalize
+                   --exponent 16 --roughness-map ${GLINT_NORMALS}/pmndrs_normals_0007.png --roughness-channel 2 --validate)
+  add_test(NAME tools.bake_mips.help COMMAND glint-bake mips --help)
+  set_tests_properties(tools.bake_mips.help PROPERTIES LABELS tools PASS_REGULAR_EXPRESSION "--roughness-map")
+  # glint_mips_refuses(<name> <stderr regex> <arguments after "glint-bake mips">...)
+  function(glint_mips_refuses name expect)
+    add_test(NAME tools.bake_mips.refuses_${name}
+      COMMAND ${CMAKE_COMMAND} -DEXPECT=${expect} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake
+              -- $<TARGET_FILE:glint-bake> mips ${ARGN})
+    set_tests_properties(tools.bake_mips.refuses_${name} PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+  endfunction()
+  set(never ${GLINT_MIPS_OUT}/never.exr)
+  set(map ${GLINT_NORMALS}/pmndrs_normals_0001.png)
+  glint_mips_refuses(missing_input "no_such_map.png': no such file" ${GLINT_MIPS_OUT}/no_such_map.png --out ${never})
+  glint_mips_refuses(not_an_image "README.md': not an image" ${GLINT_NORMALS}/README.md --out ${never})
+  glint_mips_refuses(encoding_name "--encoding: rgb9 not in" ${map} --out ${never} --encoding rgb9)
+  glint_mips_refuses(unsuited_encoding "cannot be read as rg16Unorm" ${map} --out ${never} --encoding rg16)
+  glint_mips_refuses(roughness_without_base "--roughness needs one of" ${map} --out ${never} --roughness ${never})
+  glint_mips_refuses(base_without_roughness "need --roughness" ${map} --out ${never} --base-roughness 0.5)
+  glint_mips_refuses(roughness_map_size "is 501 x 512, the normal map is 512 x 512" ${map} --out ${never}
+                     --roughness ${never} --roughness-map ${GLINT_NORMALS}/pmndrs_normals_0007.png)
+  glint_mips_refuses(exponent_range "--exponent: Value -3 not in range" ${map} --out ${never} --exponent -3)
+  glint_mips_refuses(no_out "--out is required" ${map})
 endif()
 
 # glint-toksvig-compare: glint's GPU path (fp16 chain, R16F LUT) keeps the float64 Toksvig gain over the
