@@ -15,6 +15,8 @@ add_executable(glint-tests
   test_grid_mesh.cpp
   test_volk_host.cpp
   ${GLINT_VOLK_SOURCE_DIR}/volk.c
+  resource_ledger.cpp
+  test_resource_accounting.cpp
 )
 target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
@@ -29,6 +31,7 @@ if(TARGET glint::io)
     main.cpp
     gpu.cpp
     test_io.cpp
+    resource_ledger.cpp
   )
   target_link_libraries(glint-io-tests PRIVATE glint::glint glint::io Catch2::Catch2)
   target_include_directories(glint-io-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
