@@ -40,6 +40,8 @@ if(TARGET glint::io)
                                                     GLINT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
   catch_discover_tests(glint-io-tests PROPERTIES ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" LABELS io)
+  # OpenImageIO itself, to write what glint::io does not (tiled files).
+  target_link_libraries(glint-io-tests PRIVATE PkgConfig::OpenImageIO)
 endif()
 
 # A consumer project links glint, once through the installed package and once with add_subdirectory.

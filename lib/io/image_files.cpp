@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 
@@ -19,25 +20,55 @@ std::string lastError(const OIIO::ImageInput* in) {
   return text.empty() ? "unknown OpenImageIO error" : text;
 }
 
-Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& path) {
+// How much one band of rows may take while it is decoded: the buffer grows by a band at a time, only
+// after the band before it was read.
+constexpr size_t kBandBytes = size_t(8) << 20;
+
+// Reads the current subimage. `budget`: how many values it may still hold (kMaxImageValues less what
+// earlier subimages of the file took).
+Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& path, uint64_t budget) {
   const OIIO::ImageSpec& spec = in.spec();
   if (spec.width <= 0 || spec.height <= 0)
     return fileError(ErrorCode::invalidFile, path,
                      "zero size (" + std::to_string(spec.width) + " x " + std::to_string(spec.height) + ")");
+  const std::string size = std::to_string(spec.width) + " x " + std::to_string(spec.height);
   if (spec.width > int(kMaxImageDimension) || spec.height > int(kMaxImageDimension) || spec.depth > 1)
     return fileError(ErrorCode::invalidFile, path,
-                     "absurd size " + std::to_string(spec.width) + " x " + std::to_string(spec.height) + " x " +
-                         std::to_string(spec.depth) + " (at most " + std::to_string(kMaxImageDimension) +
-                         " per side, 2D only)");
+                     "absurd size " + size + " x " + std::to_string(spec.depth) + " (at most " +
+                         std::to_string(kMaxImageDimension) + " per side, 2D only)");
   if (spec.nchannels <= 0 || spec.nchannels > 16)
     return fileError(ErrorCode::invalidFile, path, std::to_string(spec.nchannels) + " channels");
+  const uint64_t values = uint64_t(spec.width) * uint64_t(spec.height) * uint64_t(spec.nchannels);
+  if (values > budget)
+    return fileError(ErrorCode::invalidFile, path,
+                     size + " with " + std::to_string(spec.nchannels) + " channels is larger than glint reads (" +
+                         std::to_string(kMaxImageValues) + " values in all)");
   FloatImage image;
   image.width = uint32_t(spec.width);
   image.height = uint32_t(spec.height);
   image.channels = uint32_t(spec.nchannels);
-  image.pixels.resize(size_t(image.width) * image.height * image.channels);
-  if (!in.read_image(in.current_subimage(), 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-    return fileError(ErrorCode::invalidFile, path, "cannot read the pixels (truncated or corrupt?): " + lastError(&in));
+
+  // A header alone proves nothing about the pixels after it, so the buffer grows a band of rows (of
+  // tiles, for a tiled file) at a time, each read before the next is allocated.
+  const size_t rowValues = size_t(image.width) * image.channels;
+  const bool tiled = spec.tile_width > 0;
+  const int step = tiled ? std::max(1, spec.tile_height) : 1;
+  const size_t rowsPerBand = std::max<size_t>(1, kBandBytes / (rowValues * sizeof(float)));
+  const int bandRows = int(std::max<size_t>(1, rowsPerBand / size_t(step)) * size_t(step));
+  const int subimage = in.current_subimage();
+  for (int row = 0; row < spec.height; row += bandRows) {
+    const int rows = std::min(bandRows, spec.height - row);
+    image.pixels.resize((size_t(row) + size_t(rows)) * rowValues);
+    float* band = image.pixels.data() + size_t(row) * rowValues;
+    const int ybegin = spec.y + row;
+    const bool read = tiled ? in.read_tiles(subimage, 0, spec.x, spec.x + spec.width, ybegin, ybegin + rows, spec.z,
+                                            spec.z + 1, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, band)
+                            : in.read_scanlines(subimage, 0, ybegin, ybegin + rows, spec.z, 0, spec.nchannels,
+                                                OIIO::TypeDesc::FLOAT, band);
+    if (!read)
+      return fileError(ErrorCode::invalidFile, path,
+                       "cannot read the pixels (truncated or corrupt?): " + lastError(&in));
+  }
   return image;
 }
 
@@ -89,7 +120,7 @@ bool isFloatFormat(const std::string& path) {
 Result<FloatImage> readImage(const std::string& path) {
   auto in = open(path);
   if (!in) return in.status();
-  Result<FloatImage> image = readCurrentSubimage(*in.value(), path);
+  Result<FloatImage> image = readCurrentSubimage(*in.value(), path, kMaxImageValues);
   in.value()->close();
   return image;
 }
@@ -98,9 +129,11 @@ Result<std::vector<FloatImage>> readSubimages(const std::string& path) {
   auto in = open(path);
   if (!in) return in.status();
   std::vector<FloatImage> images;
+  uint64_t budget = kMaxImageValues;
   for (int subimage = 0; in.value()->seek_subimage(subimage, 0); ++subimage) {
-    Result<FloatImage> image = readCurrentSubimage(*in.value(), path);
+    Result<FloatImage> image = readCurrentSubimage(*in.value(), path, budget);
     if (!image) return image.status();
+    budget -= image->pixels.size();
     images.push_back(std::move(image).value());
   }
   in.value()->close();
