@@ -55,19 +55,35 @@ Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& 
   const int step = tiled ? std::max(1, spec.tile_height) : 1;
   const size_t rowsPerBand = std::max<size_t>(1, kBandBytes / (rowValues * sizeof(float)));
   const int bandRows = int(std::max<size_t>(1, rowsPerBand / size_t(step)) * size_t(step));
+  // Each band is read in the file's own format and converted here: asked for floats, OpenImageIO
+  // converts through a scratch buffer of 8 MiB per call, whatever the image's size. Files whose
+  // channels differ in format are left to OpenImageIO's conversion.
+  const bool oneFormat = spec.channelformats.empty();
+  const OIIO::TypeDesc readAs = oneFormat ? OIIO::TypeDesc(OIIO::TypeDesc::UNKNOWN) : OIIO::TypeDesc::FLOAT;
+  std::vector<unsigned char> native;
   const int subimage = in.current_subimage();
   for (int row = 0; row < spec.height; row += bandRows) {
     const int rows = std::min(bandRows, spec.height - row);
-    image.pixels.resize((size_t(row) + size_t(rows)) * rowValues);
+    const size_t bandValues = size_t(rows) * rowValues;
+    image.pixels.resize(size_t(row) * rowValues + bandValues);
     float* band = image.pixels.data() + size_t(row) * rowValues;
+    void* target = band;
+    if (oneFormat) {
+      native.resize(bandValues * spec.format.size());
+      target = native.data();
+    }
     const int ybegin = spec.y + row;
     const bool read = tiled ? in.read_tiles(subimage, 0, spec.x, spec.x + spec.width, ybegin, ybegin + rows, spec.z,
-                                            spec.z + 1, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, band)
-                            : in.read_scanlines(subimage, 0, ybegin, ybegin + rows, spec.z, 0, spec.nchannels,
-                                                OIIO::TypeDesc::FLOAT, band);
+                                            spec.z + 1, 0, spec.nchannels, readAs, target)
+                            : in.read_scanlines(subimage, 0, ybegin, ybegin + rows, spec.z, 0, spec.nchannels, readAs,
+                                                target);
     if (!read)
       return fileError(ErrorCode::invalidFile, path,
                        "cannot read the pixels (truncated or corrupt?): " + lastError(&in));
+    if (oneFormat && !OIIO::convert_pixel_values(spec.format, native.data(), OIIO::TypeDesc::FLOAT, band,
+                                                 int(bandValues)))
+      return fileError(ErrorCode::invalidFile, path,
+                       std::string("cannot convert pixels of type ") + spec.format.c_str() + " to float");
   }
   return image;
 }
