@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 
 namespace glint::io {
@@ -88,11 +89,89 @@ Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& 
   return image;
 }
 
+// OpenEXR 3.1 allocates each header attribute at the size the file declares before it compares that
+// with the file (a string attribute is zero-filled, up to 2 GiB), and sizes its offset tables from the
+// data window and tile size in the header. So before OpenImageIO hands a file to OpenEXR, its headers
+// are walked here: every attribute must fit in what is left of the file, every data or display window
+// must be within kMaxImageDimension, and the offsets of a tiled part's tiles must fit in the file.
+// Found by the image_files fuzzer: a 1.5 KB file that made readSubimages take 2 GiB.
+Status checkExrHeaders(const std::string& path, uint64_t fileSize) {
+  std::ifstream file(path, std::ios::binary);
+  auto readBytes = [&](void* data, size_t size) { return bool(file.read(static_cast<char*>(data), std::streamsize(size))); };
+  auto readInt = [&](int32_t& value) {
+    unsigned char bytes[4];
+    if (!readBytes(bytes, 4)) return false;
+    value = int32_t(uint32_t(bytes[0]) | uint32_t(bytes[1]) << 8 | uint32_t(bytes[2]) << 16 | uint32_t(bytes[3]) << 24);
+    return true;
+  };
+  auto readName = [&](std::string& name) {  // null-terminated, at most 255 characters
+    name.clear();
+    for (char c; file.get(c);) {
+      if (c == '\0') return true;
+      if (name.size() == 255) return false;
+      name.push_back(c);
+    }
+    return false;
+  };
+  auto corrupt = [&](const std::string& problem) {
+    return fileError(ErrorCode::invalidFile, path, "corrupt OpenEXR header: " + problem);
+  };
+  int32_t magic = 0, version = 0;
+  if (!readInt(magic) || magic != 20000630) return {};  // not an OpenEXR file
+  if (!readInt(version)) return corrupt("no version");
+  const bool multipart = (version & 0x1000) != 0;
+  for (int part = 0;; ++part) {
+    int64_t width = 0, height = 0;
+    uint32_t tileWidth = 0, tileHeight = 0;
+    for (std::string name, type;;) {
+      if (!readName(name)) return corrupt("an attribute name runs past 255 characters or the end of the file");
+      if (name.empty()) break;
+      int32_t size = 0;
+      if (!readName(type) || !readInt(size)) return corrupt("attribute '" + name + "' is cut short");
+      const uint64_t left = fileSize - std::min<uint64_t>(fileSize, uint64_t(file.tellg()));
+      if (size < 0 || uint64_t(size) > left)
+        return corrupt("attribute '" + name + "' (" + type + ") claims " + std::to_string(size) + " bytes, but only " +
+                       std::to_string(left) + " are left in the file");
+      const std::streampos next = file.tellg() + std::streamoff(size);
+      if (type == "box2i" && size == 16 && (name == "dataWindow" || name == "displayWindow")) {
+        int32_t box[4];
+        for (int32_t& value : box)
+          if (!readInt(value)) return corrupt("attribute '" + name + "' is cut short");
+        const int64_t boxWidth = int64_t(box[2]) - box[0] + 1, boxHeight = int64_t(box[3]) - box[1] + 1;
+        if (boxWidth > int64_t(kMaxImageDimension) || boxHeight > int64_t(kMaxImageDimension))
+          return fileError(ErrorCode::invalidFile, path,
+                           "absurd size " + std::to_string(boxWidth) + " x " + std::to_string(boxHeight) + " (" +
+                               name + "; at most " + std::to_string(kMaxImageDimension) + " per side)");
+        if (name == "dataWindow") width = boxWidth, height = boxHeight;
+      } else if (type == "tiledesc" && size == 9) {
+        int32_t sizes[2];
+        if (!readInt(sizes[0]) || !readInt(sizes[1])) return corrupt("attribute '" + name + "' is cut short");
+        tileWidth = uint32_t(sizes[0]);
+        tileHeight = uint32_t(sizes[1]);
+        if (tileWidth == 0 || tileHeight == 0) return corrupt("tiles of size 0");
+      }
+      file.seekg(next);
+    }
+    if (tileWidth > 0 && width > 0 && height > 0) {
+      const uint64_t tiles = uint64_t((width + tileWidth - 1) / tileWidth) * uint64_t((height + tileHeight - 1) / tileHeight);
+      if (tiles > fileSize / 8)
+        return corrupt(std::to_string(tiles) + " tiles of " + std::to_string(tileWidth) + " x " +
+                       std::to_string(tileHeight) + " need more offsets than the file holds");
+    }
+    if (!multipart || file.peek() == 0 || !file) break;  // multi-part headers end with an empty one
+  }
+  return {};
+}
+
 Result<std::unique_ptr<OIIO::ImageInput>> open(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return fileError(ErrorCode::ioError, path, "no such file");
   if (std::filesystem::is_directory(path, ec)) return fileError(ErrorCode::ioError, path, "is a directory");
-  if (std::filesystem::file_size(path, ec) == 0) return fileError(ErrorCode::invalidFile, path, "empty file");
+  const uint64_t fileSize = std::filesystem::file_size(path, ec);
+  if (ec) return fileError(ErrorCode::ioError, path, "cannot read its size: " + ec.message());
+  if (fileSize == 0) return fileError(ErrorCode::invalidFile, path, "empty file");
+  // Whatever its extension: OpenImageIO tries every reader on a file the one its name suggests refuses.
+  if (Status status = checkExrHeaders(path, fileSize); !status) return status;
   auto in = OIIO::ImageInput::open(path);
   if (!in) return fileError(ErrorCode::invalidFile, path, "not an image OpenImageIO can read: " + lastError(nullptr));
   return in;
