@@ -2,6 +2,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -58,6 +59,28 @@ TEST_CASE("EXR subimages round-trip exactly", "[io]") {
     CHECK((*read)[i].width == levels[i].width);
     CHECK((*read)[i].height == levels[i].height);
     CHECK((*read)[i].pixels == levels[i].pixels);
+  }
+}
+
+TEST_CASE("an RGBA PNG keeps its colour where alpha is below one", "[io]") {
+  // Maps store data in the colour channels: writing must not divide them by alpha (premultiplied
+  // input is OpenImageIO's default assumption), and reading must not multiply them back.
+  io::FloatImage image{4, 2, 4, {}};
+  for (uint32_t i = 0; i < 8; ++i) {
+    const float alpha = float(i) / 7.0f;
+    for (float v : {0.25f, 0.5f, 0.75f, alpha}) image.pixels.push_back(v);
+  }
+  const std::string path = kOutput + "straight_alpha.png";
+  Status written = io::writeImage(path, image);
+  INFO(written.message());
+  REQUIRE(written.ok());
+  Result<io::FloatImage> read = io::readImage(path);
+  INFO(read.message());
+  REQUIRE(read.ok());
+  REQUIRE(read->pixels.size() == image.pixels.size());
+  for (size_t i = 0; i < image.pixels.size(); ++i) {
+    INFO("value " << i);
+    CHECK(std::abs(read->pixels[i] - image.pixels[i]) <= 0.5f / 255.0f + 1e-6f);
   }
 }
 

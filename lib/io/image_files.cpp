@@ -98,6 +98,9 @@ OIIO::ImageSpec specFor(const FloatImage& image, std::span<const std::string> na
                                                         : std::vector<std::string>(names.begin(), names.end());
   spec.channelnames = channelNames;
   if (image.channels == 4) spec.alpha_channel = 3;
+  // Our colour channels are data (normals, heights), never premultiplied: without this OpenImageIO
+  // divides them by alpha when it writes formats that store straight alpha, such as PNG.
+  spec.attribute("oiio:UnassociatedAlpha", 1);
   return spec;
 }
 
