@@ -22,6 +22,7 @@ glint_embed_shaders(
 add_library(pond STATIC
   water/frame_timer.cpp
   water/gpu_objects.cpp
+  water/pond_frame.cpp
   water/pond_renderer.cpp
   water/pond_scene.cpp
   water/pond_simulation.cpp

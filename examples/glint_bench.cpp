@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "water/frame_timer.h"
+#include "water/pond_frame.h"
 #include "water/pond_renderer.h"
 #include "water/pond_simulation.h"
 
@@ -535,24 +536,8 @@ int main(int argc, char** argv) {
       pond::GpuObjects objects(gpu.physicalDevice(), gpu.device());
       pond::GpuImage color = objects.createImage(rendererDesc.colorFormat, rendererDesc.extent, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT);
       VkDevice vkDevice = gpu.device();
-      struct Slot {
-        VkCommandPool pool = VK_NULL_HANDLE;
-        VkCommandBuffer cmd = VK_NULL_HANDLE;
-        VkFence fence = VK_NULL_HANDLE;
-      };
-      std::vector<Slot> slots(kFramesInFlight);
-      for (Slot& slot : slots) {
-        VkCommandPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
-        poolInfo.queueFamilyIndex = gpu.queueFamilyIndex();
-        check(vkCreateCommandPool(vkDevice, &poolInfo, nullptr, &slot.pool), "vkCreateCommandPool");
-        VkCommandBufferAllocateInfo allocate{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-        allocate.commandPool = slot.pool;
-        allocate.commandBufferCount = 1;
-        check(vkAllocateCommandBuffers(vkDevice, &allocate, &slot.cmd), "vkAllocateCommandBuffers");
-        VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-        fenceInfo.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-        check(vkCreateFence(vkDevice, &fenceInfo, nullptr, &slot.fence), "vkCreateFence");
-      }
+      std::vector<pond::FrameSlot> slots(kFramesInFlight);
+      for (pond::FrameSlot& slot : slots) slot = pond::createFrameSlot(vkDevice, gpu.queueFamilyIndex());
       std::vector<double> simMs, publishMs, drawMs;
       const uint32_t warmup = 2;
       auto collect = [&](uint32_t index, uint32_t frame) {
@@ -566,34 +551,14 @@ int main(int argc, char** argv) {
       const float frameSeconds = 1.0f / 60.0f;
       for (uint32_t frame = 0; frame < frames + warmup; ++frame) {
         const uint32_t index = frame % kFramesInFlight;
-        Slot& slot = slots[index];
-        check(vkWaitForFences(vkDevice, 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-        check(vkResetFences(vkDevice, 1, &slot.fence), "vkResetFences");
+        pond::FrameSlot& slot = slots[index];
+        pond::waitForSlot(vkDevice, slot);
         if (frame >= kFramesInFlight) collect(index, frame - kFramesInFlight);
-        check(vkResetCommandPool(vkDevice, slot.pool, 0), "vkResetCommandPool");
-        VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-        begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-        check(vkBeginCommandBuffer(slot.cmd, &begin), "vkBeginCommandBuffer");
+        pond::beginFrame(vkDevice, slot);
         const float seconds = float(frame + 1) * frameSeconds;
-        const glint::WaveTimestamps stamps = timer.waveTimestamps(slot.cmd, index);
-        simulation.record(slot.cmd, frameSeconds, seconds, &stamps);
-        pond::imageBarrier(slot.cmd, color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                           VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                           VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                           VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-        pond::PondFrame view;
-        view.seconds = seconds;
-        view.boat = simulation.boatPose();
-        view.showBoat = simulation.boat();
-        renderer.record(slot.cmd, index, view, color.view);
-        timer.mark(slot.cmd, index, pond::Stage::draw);
-        check(vkEndCommandBuffer(slot.cmd), "vkEndCommandBuffer");
-        VkCommandBufferSubmitInfo commandInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-        commandInfo.commandBuffer = slot.cmd;
-        VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-        submit.commandBufferInfoCount = 1;
-        submit.pCommandBufferInfos = &commandInfo;
-        check(vkQueueSubmit2(gpu.queue(), 1, &submit, slot.fence), "vkQueueSubmit2");
+        pond::recordFrame(slot.cmd, index, simulation, renderer, timer, frameSeconds, seconds, {},
+                          pond::FrameTarget{color.image, color.view});
+        pond::submitFrame(gpu.queue(), slot);
       }
       check(vkDeviceWaitIdle(vkDevice), "vkDeviceWaitIdle");
       for (uint32_t i = 0; i < kFramesInFlight; ++i) {
@@ -604,10 +569,7 @@ int main(int argc, char** argv) {
       framePublish = median(publishMs);
       frameDraw = median(drawMs);
       timedFrames = uint32_t(simMs.size());
-      for (Slot& slot : slots) {
-        vkDestroyFence(vkDevice, slot.fence, nullptr);
-        vkDestroyCommandPool(vkDevice, slot.pool, nullptr);
-      }
+      for (pond::FrameSlot& slot : slots) pond::destroy(vkDevice, slot);
       objects.destroy(color);
     }
     const double frameWater = frameSim + framePublish;

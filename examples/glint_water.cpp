@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include "water/frame_timer.h"
+#include "water/pond_frame.h"
 #include "water/pond_renderer.h"
 #include "water/pond_simulation.h"
 
@@ -119,8 +120,7 @@ int main(int argc, char** argv) {
     for (uint32_t frame = 0; frame < frames; ++frame) {
       const uint32_t index = frame % kFramesInFlight;
       Slot& slot = slots[index];
-      check(vkWaitForFences(vkDevice, 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
-      check(vkResetFences(vkDevice, 1, &slot.fence), "vkResetFences");
+      pond::waitForSlot(vkDevice, slot);
       if (const pond::StageTimes times = timer.collect(index); times.valid) {
         simulationMs.push_back(times.simulation);
         publishMs.push_back(times.publish);
@@ -129,24 +129,12 @@ int main(int argc, char** argv) {
       writePending(slot);
 
       const float seconds = float(frame + 1) * frameSeconds;
-      check(vkResetCommandPool(vkDevice, slot.pool, 0), "vkResetCommandPool");
-      VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-      begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-      check(vkBeginCommandBuffer(slot.cmd, &begin), "vkBeginCommandBuffer");
-      const glint::WaveTimestamps stamps = timer.waveTimestamps(slot.cmd, index);
-      steps += simulation.record(slot.cmd, frameSeconds, seconds, &stamps);
+      pond::beginFrame(vkDevice, slot);
       // The previous frame's draw and copy of the colour target come first.
-      pond::imageBarrier(slot.cmd, color.image, VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                         VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL,
-                         VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
-                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
-      pond::PondFrame view;
-      view.seconds = seconds;
-      view.boat = simulation.boatPose();
-      view.showBoat = simulation.boat();
-      renderer.record(slot.cmd, index, view, color.view);
-      timer.mark(slot.cmd, index, pond::Stage::draw);
+      const pond::FrameTarget target{color.image, color.view,
+                                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_COPY_BIT,
+                                     VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT};
+      steps += pond::recordFrame(slot.cmd, index, simulation, renderer, timer, frameSeconds, seconds, {}, target);
 
       const bool writeThis = (frame + 1) % every == 0 || frame + 1 == frames;
       if (writeThis) {
@@ -169,13 +157,7 @@ int main(int argc, char** argv) {
         vkCmdPipelineBarrier2(slot.cmd, &dependency);
         slot.pendingFrame = frame + 1;
       }
-      check(vkEndCommandBuffer(slot.cmd), "vkEndCommandBuffer");
-      VkCommandBufferSubmitInfo commandInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_SUBMIT_INFO};
-      commandInfo.commandBuffer = slot.cmd;
-      VkSubmitInfo2 submit{VK_STRUCTURE_TYPE_SUBMIT_INFO_2};
-      submit.commandBufferInfoCount = 1;
-      submit.pCommandBufferInfos = &commandInfo;
-      check(vkQueueSubmit2(gpu.queue(), 1, &submit, slot.fence), "vkQueueSubmit2");
+      pond::submitFrame(gpu.queue(), slot);
       // Progress: a line that rewrites itself on a terminal, a line per tenth of the run in a log.
       const bool terminal = isatty(STDOUT_FILENO) != 0;
       if (terminal || (frame + 1) % std::max(frames / 10, 1u) == 0 || frame + 1 == frames) {

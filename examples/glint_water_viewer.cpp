@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "water/frame_timer.h"
+#include "water/pond_frame.h"
 #include "water/pond_renderer.h"
 #include "water/pond_simulation.h"
 
@@ -349,11 +350,10 @@ int main(int argc, char** argv) {
       input.clicked = false;
 
       Slot& slot = slots[frame % kFramesInFlight];
-      check(vkWaitForFences(vkDevice, 1, &slot.fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+      pond::waitForSlot(vkDevice, slot);
       uint32_t imageIndex = 0;
       check(vkAcquireNextImageKHR(vkDevice, swapchain.swapchain, UINT64_MAX, slot.acquired, VK_NULL_HANDLE, &imageIndex),
             "vkAcquireNextImageKHR");
-      check(vkResetFences(vkDevice, 1, &slot.fence), "vkResetFences");
       const pond::StageTimes times = timer.collect(frame % kFramesInFlight);  // this slot's previous frame
 
       ImGui_ImplVulkan_NewFrame();
@@ -387,27 +387,16 @@ int main(int argc, char** argv) {
       ImGui::Render();
 
       if (!paused) seconds += elapsed;
-      VkCommandBufferBeginInfo begin{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-      begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-      check(vkResetCommandPool(vkDevice, slot.pool, 0), "vkResetCommandPool");
-      check(vkBeginCommandBuffer(slot.cmd, &begin), "vkBeginCommandBuffer");
-      const uint32_t timerSlot = frame % kFramesInFlight;
-      const glint::WaveTimestamps stamps = timer.waveTimestamps(slot.cmd, timerSlot);
-      simulation.record(slot.cmd, paused ? 0.0f : elapsed, seconds, &stamps);
-      // The acquire semaphore is waited on at colour output, so this barrier chains after it.
-      pond::imageBarrier(slot.cmd, swapchain.images[imageIndex], VK_IMAGE_ASPECT_COLOR_BIT, VK_IMAGE_LAYOUT_UNDEFINED,
-                         VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                         VK_ACCESS_2_NONE, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
-                         VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT);
+      pond::beginFrame(vkDevice, slot);
       pond::PondFrame view;
       view.cameraPosition = input.camera.position();
       view.cameraTarget = input.camera.target;
-      view.seconds = seconds;
-      view.boat = simulation.boatPose();
-      view.showBoat = simulation.boat();
       view.toksvigHighlight = toksvig;
-      renderer.record(slot.cmd, frame % kFramesInFlight, view, swapchain.views[imageIndex]);
-      timer.mark(slot.cmd, timerSlot, pond::Stage::draw);
+      // The acquire semaphore is waited on at colour output, so the target's barrier chains after it.
+      const pond::FrameTarget target{swapchain.images[imageIndex], swapchain.views[imageIndex],
+                                     VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT, VK_ACCESS_2_NONE};
+      pond::recordFrame(slot.cmd, frame % kFramesInFlight, simulation, renderer, timer, paused ? 0.0f : elapsed,
+                        seconds, view, target);
       VkRenderPassBeginInfo overlay{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
       overlay.renderPass = overlayPass;
       overlay.framebuffer = swapchain.framebuffers[imageIndex];
