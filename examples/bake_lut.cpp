@@ -153,22 +153,9 @@ void runLut(const LutOptions& options) {
     region.height = desc.height;
     region.arrayLayer = layer;
     region.state = desc.finalState;
-    glint::Result<std::vector<std::byte>> bytes = device->readImage(region);
-    if (!bytes) fail(bytes.message());
-    glint::io::FloatImage image;
-    image.width = desc.width;
-    image.height = desc.height;
-    image.channels = 1;
-    image.pixels.resize(size_t(desc.width) * desc.height);
-    for (size_t i = 0; i < image.pixels.size(); ++i) {
-      if (desc.format == VK_FORMAT_R32_SFLOAT) {
-        std::memcpy(&image.pixels[i], bytes->data() + 4 * i, 4);
-      } else {
-        uint16_t half = 0;
-        std::memcpy(&half, bytes->data() + 2 * i, 2);
-        image.pixels[i] = glint::reference::halfBitsToFloat(half);
-      }
-    }
+    glint::Result<std::vector<float>> values = device->readImageFloats(region);
+    if (!values) fail(values.message());
+    glint::io::FloatImage image{desc.width, desc.height, 1, std::move(values).value()};
     const glint::reference::LookupError error = glint::reference::measureLookupError(
         desc.layout, image.pixels, desc.width, desc.height, exponents[layer], subdivisions);
     std::printf("s = %g: lookup error max %.3e (at Na.H = %.6g, Na.Na = %.6g), RMS %.3e, over %llu samples\n",

@@ -133,14 +133,7 @@ std::vector<reference::MipLevel> readChain(HeadlessDevice& device, const MipChai
     region.height = reference::mipSize(chain.height, level);
     region.mipLevel = level;
     region.state = kTransferSource;
-    const std::vector<std::byte> bytes = orFail(device.readImage(region));
-    reference::MipLevel out{region.width, region.height, channels, std::vector<float>(bytes.size() / 2)};
-    for (size_t i = 0; i < out.texels.size(); ++i) {
-      uint16_t half;
-      std::memcpy(&half, bytes.data() + 2 * i, 2);
-      out.texels[i] = glm::unpackHalf1x16(half);
-    }
-    levels.push_back(std::move(out));
+    levels.push_back({region.width, region.height, channels, orFail(device.readImageFloats(region))});
   }
   return levels;
 }

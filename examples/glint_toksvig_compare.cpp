@@ -149,17 +149,10 @@ struct Row {
   double gain(double v) const { return 1.0 - v / naive; }
 };
 
-std::vector<float> readHalfs(glint::HeadlessDevice& device, const glint::ImageRegion& region, size_t count) {
-  glint::Result<std::vector<std::byte>> bytes = device.readImage(region);
-  if (!bytes) fail(bytes.message());
-  if (bytes->size() != count * 2) fail("read-back size mismatch");
-  std::vector<float> out(count);
-  for (size_t i = 0; i < count; ++i) {
-    uint16_t half = 0;
-    std::memcpy(&half, bytes->data() + 2 * i, 2);
-    out[i] = glint::reference::halfBitsToFloat(half);
-  }
-  return out;
+std::vector<float> readFloats(glint::HeadlessDevice& device, const glint::ImageRegion& region) {
+  glint::Result<std::vector<float>> values = device.readImageFloats(region);
+  if (!values) fail(values.message());
+  return std::move(values).value();
 }
 
 void check(VkResult result, const char* what) {
@@ -293,15 +286,10 @@ void renderImage(const Options& options, glint::HeadlessDevice& device, glint::T
   region.width = width;
   region.height = height;
   region.state = glint::kTransferSource;
-  glint::Result<std::vector<std::byte>> texels = device.readImage(region);
-  if (!texels) fail(texels.message());
-  glint::io::FloatImage image;
-  image.width = width;
-  image.height = height;
-  image.channels = 3;
-  image.pixels.resize(size_t(width) * height * 3);
+  const std::vector<float> rgba = readFloats(device, region);
+  glint::io::FloatImage image{width, height, 3, std::vector<float>(size_t(width) * height * 3)};
   for (size_t i = 0; i < size_t(width) * height; ++i)
-    for (int c = 0; c < 3; ++c) image.pixels[3 * i + c] = float(uint8_t((*texels)[4 * i + c])) / 255.0f;
+    for (int c = 0; c < 3; ++c) image.pixels[3 * i + c] = rgba[4 * i + c];
   // Image-space error of each panel against the ground-truth panel (luma of the 8-bit values).
   const char* names[3] = {"renormalized mips", "Toksvig LUT", "Toksvig analytic"};
   for (uint32_t panel = 0; panel < 3; ++panel) {
@@ -429,7 +417,7 @@ int run(const Options& options) {
     region.height = lutDesc.height;
     region.arrayLayer = layer;
     region.state = lutDesc.finalState;
-    lutTexels.push_back(readHalfs(*device, region, size_t(lutDesc.width) * lutDesc.height));
+    lutTexels.push_back(readFloats(*device, region));
   }
   // gpuChain[level]: 4 floats a texel; gpuAlpha[exponent][level]: 1 float.
   std::vector<std::vector<float>> gpuChain(levels);
@@ -443,11 +431,11 @@ int run(const Options& options) {
     region.state = generators[0].outputState();
     region.image = generators[0].normalMips().image;
     region.format = generators[0].normalMips().format;
-    gpuChain[level] = readHalfs(*device, region, size_t(w) * h * 4);
+    gpuChain[level] = readFloats(*device, region);
     for (size_t e = 0; e < kExponents.size(); ++e) {
       region.image = generators[e].ggxAlphaMips().image;
       region.format = generators[e].ggxAlphaMips().format;
-      gpuAlpha[e][level] = readHalfs(*device, region, size_t(w) * h);
+      gpuAlpha[e][level] = readFloats(*device, region);
     }
   }
   if (device->validationMessageCount() > 0) fail("validation: " + device->lastValidationMessage());

@@ -141,10 +141,9 @@ int main(int argc, char** argv) {
   region.width = width;
   region.height = height;
   region.state = state.state;
-  glint::Result<std::vector<std::byte>> bytes = device->readImage(region);
-  if (!bytes) return fail(bytes.message());
-  glint::io::FloatImage result{width, height, 1, std::vector<float>(heights.size())};
-  std::memcpy(result.pixels.data(), bytes->data(), bytes->size());
+  glint::Result<std::vector<float>> values = device->readImageFloats(region);
+  if (!values) return fail(values.message());
+  glint::io::FloatImage result{width, height, 1, std::move(values).value()};
   if (glint::Status status = glint::io::writeImage(out, result); !status) return fail("--out: " + status.message());
 
   if (!quiet) {

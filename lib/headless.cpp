@@ -2,6 +2,8 @@
 
 #include <dlfcn.h>
 
+#include <glm/gtc/packing.hpp>
+
 #include <algorithm>
 #include <atomic>
 #include <cctype>
@@ -466,6 +468,57 @@ Result<std::vector<std::byte>> HeadlessDevice::readImage(const ImageRegion& regi
   detail::destroy(c, staging.value());
   if (!status) return status;
   return out;
+}
+
+namespace {
+
+enum class Channel { half, single, unorm8 };
+struct FloatLayout {
+  Channel channel;
+  uint32_t channels;
+};
+
+bool floatLayout(VkFormat format, FloatLayout& layout) {
+  switch (format) {
+    case VK_FORMAT_R16_SFLOAT: layout = {Channel::half, 1}; return true;
+    case VK_FORMAT_R16G16_SFLOAT: layout = {Channel::half, 2}; return true;
+    case VK_FORMAT_R16G16B16A16_SFLOAT: layout = {Channel::half, 4}; return true;
+    case VK_FORMAT_R32_SFLOAT: layout = {Channel::single, 1}; return true;
+    case VK_FORMAT_R32G32_SFLOAT: layout = {Channel::single, 2}; return true;
+    case VK_FORMAT_R32G32B32A32_SFLOAT: layout = {Channel::single, 4}; return true;
+    case VK_FORMAT_R8_UNORM: layout = {Channel::unorm8, 1}; return true;
+    case VK_FORMAT_R8G8_UNORM: layout = {Channel::unorm8, 2}; return true;
+    case VK_FORMAT_R8G8B8A8_UNORM: layout = {Channel::unorm8, 4}; return true;
+    default: return false;
+  }
+}
+
+}  // namespace
+
+Result<std::vector<float>> HeadlessDevice::readImageFloats(const ImageRegion& region) {
+  FloatLayout layout{};
+  if (!floatLayout(region.format, layout))
+    return Status::error(ErrorCode::invalidArgument,
+                  "ImageRegion.format = " + std::to_string(int(region.format)) +
+                      ": readImageFloats decodes only 16- and 32-bit float and 8-bit UNORM formats");
+  Result<std::vector<std::byte>> bytes = readImage(region);
+  if (!bytes) return bytes.status();
+  const size_t count = size_t(region.width) * region.height * layout.channels;
+  std::vector<float> values(count);
+  const std::byte* data = bytes->data();
+  for (size_t i = 0; i < count; ++i) {
+    switch (layout.channel) {
+      case Channel::half: {
+        uint16_t half;
+        std::memcpy(&half, data + 2 * i, 2);
+        values[i] = glm::unpackHalf1x16(half);
+        break;
+      }
+      case Channel::single: std::memcpy(&values[i], data + 4 * i, 4); break;
+      case Channel::unorm8: values[i] = float(std::to_integer<uint8_t>(data[i])) / 255.0f; break;
+    }
+  }
+  return values;
 }
 
 Status HeadlessDevice::writeImage(const ImageRegion& region, std::span<const std::byte> texels,

@@ -131,6 +131,14 @@ TEST_CASE("image transfers round-trip and refuse a wrong size", "[context]") {
   GLINT_REQUIRE_OK(bytes);
   REQUIRE(bytes->size() == texels.size() * sizeof(float));
   CHECK(std::memcmp(bytes->data(), texels.data(), bytes->size()) == 0);
+  Result<std::vector<float>> floats = test::device().readImageFloats(region);
+  GLINT_REQUIRE_OK(floats);
+  CHECK(*floats == texels);
+  ImageRegion integer = region;
+  integer.format = VK_FORMAT_R32_UINT;
+  Result<std::vector<float>> refused = test::device().readImageFloats(integer);
+  CHECK(refused.status().code() == ErrorCode::invalidArgument);
+  CHECK(refused.message().find("ImageRegion.format") != std::string::npos);
 
   const Status wrong = test::device().writeImage(region, std::as_bytes(std::span(texels)).first(12), kTransferSource);
   CHECK(wrong.code() == ErrorCode::invalidArgument);

@@ -51,21 +51,10 @@ std::vector<float> readLayer(const SpecularLutBaker& baker, uint32_t layer) {
   region.height = desc.height;
   region.arrayLayer = layer;
   region.state = desc.finalState;
-  Result<std::vector<std::byte>> bytes = test::device().readImage(region);
-  REQUIRE(bytes.ok());
-  std::vector<float> texels(size_t(desc.width) * desc.height);
-  if (desc.format == VK_FORMAT_R32_SFLOAT) {
-    REQUIRE(bytes->size() == texels.size() * sizeof(float));
-    std::memcpy(texels.data(), bytes->data(), bytes->size());
-  } else {
-    REQUIRE(bytes->size() == texels.size() * sizeof(uint16_t));
-    for (size_t i = 0; i < texels.size(); ++i) {
-      uint16_t h = 0;
-      std::memcpy(&h, bytes->data() + 2 * i, 2);
-      texels[i] = reference::halfBitsToFloat(h);
-    }
-  }
-  return texels;
+  Result<std::vector<float>> texels = test::device().readImageFloats(region);
+  REQUIRE(texels.ok());
+  REQUIRE(texels->size() == size_t(desc.width) * desc.height);
+  return std::move(texels).value();
 }
 
 SpecularLutDesc makeDesc(SpecularLutLayout layout, VkFormat format, std::vector<float> exponents, uint32_t width,

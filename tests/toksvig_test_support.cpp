@@ -89,15 +89,9 @@ std::vector<reference::MipLevel> readChain(const MipChainImage& chain, uint32_t 
     region.height = reference::mipSize(chain.height, level);
     region.mipLevel = level;
     region.state = state;
-    Result<std::vector<std::byte>> bytes = device().readImage(region);
-    REQUIRE(bytes.ok());
-    reference::MipLevel out{region.width, region.height, channels, std::vector<float>(bytes->size() / 2)};
-    for (size_t i = 0; i < out.texels.size(); ++i) {
-      uint16_t half;
-      std::memcpy(&half, bytes->data() + 2 * i, 2);
-      out.texels[i] = glm::unpackHalf1x16(half);
-    }
-    levels.push_back(std::move(out));
+    Result<std::vector<float>> values = device().readImageFloats(region);
+    REQUIRE(values.ok());
+    levels.push_back({region.width, region.height, channels, std::move(values).value()});
   }
   return levels;
 }

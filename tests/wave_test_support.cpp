@@ -19,14 +19,12 @@ std::vector<float> readFloats(VkImage image, uint32_t width, uint32_t height, co
   region.width = width;
   region.height = height;
   region.state = state;
-  Result<std::vector<std::byte>> bytes = device().readImage(region);
-  if (!bytes) {
-    FAIL_CHECK("reading a height image: " << bytes.message());
+  Result<std::vector<float>> values = device().readImageFloats(region);
+  if (!values) {
+    FAIL_CHECK("reading a height image: " << values.message());
     return {};
   }
-  std::vector<float> values(bytes->size() / sizeof(float));
-  std::memcpy(values.data(), bytes->data(), bytes->size());
-  return values;
+  return std::move(values).value();
 }
 
 }  // namespace
@@ -47,16 +45,13 @@ std::vector<glm::vec4> readSurface(const WaveSim& sim) {
   region.width = surface.width;
   region.height = surface.height;
   region.state = surface.state;
-  Result<std::vector<std::byte>> bytes = device().readImage(region);
-  if (!bytes) {
-    FAIL_CHECK("reading the surface: " << bytes.message());
+  Result<std::vector<float>> values = device().readImageFloats(region);
+  if (!values) {
+    FAIL_CHECK("reading the surface: " << values.message());
     return {};
   }
-  std::vector<uint16_t> halves(bytes->size() / 2);
-  std::memcpy(halves.data(), bytes->data(), bytes->size());
-  std::vector<glm::vec4> texels(halves.size() / 4);
-  for (size_t i = 0; i < texels.size(); ++i)
-    for (int c = 0; c < 4; ++c) texels[i][c] = glm::unpackHalf1x16(halves[4 * i + c]);
+  std::vector<glm::vec4> texels(values->size() / 4);
+  std::memcpy(texels.data(), values->data(), texels.size() * sizeof(glm::vec4));
   return texels;
 }
 

@@ -86,6 +86,9 @@ class HeadlessDevice {
 
   // Copies one level/layer of an image to the host (tightly packed rows).
   Result<std::vector<std::byte>> readImage(const ImageRegion& region);
+  // readImage decoded to floats, channel by channel (so R16F gives one float a texel, RGBA16F four):
+  // 16- and 32-bit float formats exactly, 8-bit UNORM formats as value / 255. Other formats are refused.
+  Result<std::vector<float>> readImageFloats(const ImageRegion& region);
   // Copies host texels (tightly packed rows) into one level/layer of an image and leaves it in `after`.
   Status writeImage(const ImageRegion& region, std::span<const std::byte> texels, const ImageState& after);
 
