@@ -205,16 +205,7 @@ void renderImage(const Options& options, glint::HeadlessDevice& device, glint::T
   layoutInfo.pPushConstantRanges = &range;
   VkPipelineLayout pipelineLayout = VK_NULL_HANDLE;
   check(vkCreatePipelineLayout(vkDevice, &layoutInfo, nullptr, &pipelineLayout), "vkCreatePipelineLayout");
-  VkShaderModule module = objects.createShader(glint::spirv::toksvig_compare_render_comp);
-  VkComputePipelineCreateInfo pipelineInfo{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-  pipelineInfo.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-  pipelineInfo.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-  pipelineInfo.stage.module = module;
-  pipelineInfo.stage.pName = "main";
-  pipelineInfo.layout = pipelineLayout;
-  VkPipeline pipeline = VK_NULL_HANDLE;
-  check(vkCreateComputePipelines(vkDevice, VK_NULL_HANDLE, 1, &pipelineInfo, nullptr, &pipeline),
-        "vkCreateComputePipelines");
+  VkPipeline pipeline = objects.createComputePipeline(glint::spirv::toksvig_compare_render_comp, pipelineLayout);
   std::array<VkDescriptorPoolSize, 2> poolSizes{
       {{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 2}, {VK_DESCRIPTOR_TYPE_STORAGE_IMAGE, 1}}};
   VkDescriptorPoolCreateInfo poolInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
@@ -317,7 +308,6 @@ void renderImage(const Options& options, glint::HeadlessDevice& device, glint::T
   if (device.validationMessageCount() > 0) fail("validation: " + device.lastValidationMessage());
   vkDestroyDescriptorPool(vkDevice, pool, nullptr);
   vkDestroyPipeline(vkDevice, pipeline, nullptr);
-  vkDestroyShaderModule(vkDevice, module, nullptr);
   vkDestroyPipelineLayout(vkDevice, pipelineLayout, nullptr);
   vkDestroyDescriptorSetLayout(vkDevice, setLayout, nullptr);
   vkDestroySampler(vkDevice, sampler, nullptr);

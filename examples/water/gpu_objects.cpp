@@ -74,6 +74,23 @@ VkShaderModule GpuObjects::createShader(std::span<const uint32_t> spirv) {
   return module;
 }
 
+VkPipeline GpuObjects::createComputePipeline(std::span<const uint32_t> spirv, VkPipelineLayout layout,
+                                             const VkSpecializationInfo* specialization) {
+  VkShaderModule module = createShader(spirv);
+  VkComputePipelineCreateInfo info{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+  info.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+  info.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+  info.stage.module = module;
+  info.stage.pName = "main";
+  info.stage.pSpecializationInfo = specialization;
+  info.layout = layout;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  const VkResult result = vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline);
+  vkDestroyShaderModule(device_, module, nullptr);
+  check(result, "vkCreateComputePipelines");
+  return pipeline;
+}
+
 void GpuObjects::destroy(GpuImage& image) {
   if (image.view) vkDestroyImageView(device_, image.view, nullptr);
   if (image.image) vkDestroyImage(device_, image.image, nullptr);

@@ -39,6 +39,9 @@ class GpuObjects {
                        VkImageAspectFlags aspect = VK_IMAGE_ASPECT_COLOR_BIT);
   GpuBuffer createBuffer(VkDeviceSize size, VkBufferUsageFlags usage, std::span<const std::byte> contents = {});
   VkShaderModule createShader(std::span<const uint32_t> spirv);
+  // A compute pipeline from one shader's SPIR-V (entry point main); the module is not kept.
+  VkPipeline createComputePipeline(std::span<const uint32_t> spirv, VkPipelineLayout layout,
+                                   const VkSpecializationInfo* specialization = nullptr);
   void destroy(GpuImage& image);
   void destroy(GpuBuffer& buffer);
 
