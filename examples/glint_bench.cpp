@@ -382,7 +382,11 @@ int main(int argc, char** argv) {
   app.add_option("--runs", runs, "timed runs per figure after the warm-up (default 7, --quick 3)")->check(CLI::Range(1u, 1000u));
   app.add_option("--frames", frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
   app.add_option("--device", device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  std::string only = "all";
+  app.add_option("--only", only, "what to time: all, toksvig (start-up, mip chains and LUT only) or startup")
+      ->check(CLI::IsMember({"all", "toksvig", "startup"}));
   CLI11_PARSE(app, argc, argv);
+  const bool timeWater = only == "all";
   if (runs == 0) runs = quick ? 3 : 7;
   if (frames == 0) frames = quick ? 8 : 60;
   const uint32_t stepDivisor = quick ? 8 : 1;
@@ -444,12 +448,14 @@ int main(int argc, char** argv) {
                 (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
                 (unsigned long long)startup.specularBytes);
 
+    if (only == "startup") return 0;
     GpuClock clock(gpu);
 
     // WaveSim step throughput beside the bare step and the CPU reference. Per run, the three GPU
     // variants run back to back, and each run's ratio is taken before the median.
     std::vector<WaveRow> rows;
     for (uint32_t size : {128u, 256u, 512u, 1024u, 2048u}) {
+      if (!timeWater) break;
       WaveRow row;
       row.size = size;
       const double cells = double(size) * size;
@@ -518,7 +524,7 @@ int main(int argc, char** argv) {
     // steps per second and 60 frames per second, published, then the pond drawn.
     double frameSim = 0, framePublish = 0, frameDraw = 0;
     uint32_t timedFrames = 0;
-    {
+    if (timeWater) {
       std::printf("pond frame 1280 x 720, 128 x 128 seed grid: %u frames ...\n", frames);
       std::fflush(stdout);
       constexpr uint32_t kFramesInFlight = 2;

@@ -47,7 +47,7 @@ shared vec4 sums5[4];
   if (t.x < width && t.y < width) {                                                                  \
     uint first = 4u * width * t.y + 2u * t.x;                                                        \
     vec4 sum = below[first] + below[first + 1u] + below[first + 2u * width] + below[first + 2u * width + 1u]; \
-    emit(level, tile * width + t, sum);                                                              \
+    GLINT_EMIT(level, tile * width + t, sum)                                                         \
     to[t.y * width + t.x] = sum;                                                                     \
   }
 shared bool isLastGroup;
@@ -94,11 +94,24 @@ void storeLevel(uint level, uvec2 p, vec4 mean) {
   if (kRoughness != kToksvigRoughnessNone) { GLINT_STORE(alphaMips, alphaTexel(mean)) }
 }
 
-// A virtual texel's sum, from the tile that holds it: into the image, or to the edge lists when the
-// real texel also takes a virtual texel from beyond the tile.
-void emit(uint level, uvec2 v, vec4 sum) {
+// Stores with a constant level: the image is picked at compile time. Every call of a function is
+// inlined, and a switch over the levels at each of the ~70 sites that store made the shader lavapipe
+// compiles about ten times larger (its pipeline took 190-270 ms to create).
+#define GLINT_STORE_AT(L, p, mean)                                                  \
+  {                                                                                 \
+    ivec2 q_ = ivec2(p);                                                            \
+    vec4 mean_ = (mean);                                                            \
+    imageStore(normalMips[L], q_, normalTexel(mean_));                              \
+    if (kWriteFactor) imageStore(factorMips[L], q_, factorTexel(mean_));            \
+    if (kRoughness != kToksvigRoughnessNone) imageStore(alphaMips[L], q_, alphaTexel(mean_)); \
+  }
+
+// A virtual texel's sum, from the tile that holds it: true when the real texel is wholly this virtual
+// texel (the caller stores it); otherwise it is outside the chain, or it also takes a virtual texel from
+// beyond the tile and goes to the edge lists.
+bool isWholeTexel(uint level, uvec2 v, vec4 sum) {
   uvec2 grid = virtualSize2(level);
-  if (level >= pc.levelCount || v.x >= grid.x || v.y >= grid.y) return;
+  if (level >= pc.levelCount || v.x >= grid.x || v.y >= grid.y) return false;
   uvec2 size = mipSize2(level);
   bool mergeX = grid.x > size.x && v.x + 1u >= size.x;
   bool mergeY = grid.y > size.y && v.y + 1u >= size.y;
@@ -106,10 +119,15 @@ void emit(uint level, uvec2 v, vec4 sum) {
     scratch.sums[edgeColumn(level, v.x - (size.x - 1u), v.y)] = sum;
   } else if (mergeY) {
     scratch.sums[edgeRow(level, v.x, v.y - (size.y - 1u))] = sum;
-  } else {
-    storeLevel(level, v, sum / footprintArea(level, v));
   }
+  return !mergeX && !mergeY;
 }
+#define GLINT_EMIT(L, v, sum)                                                         \
+  {                                                                                   \
+    uvec2 v_ = (v);                                                                   \
+    vec4 sum_ = (sum);                                                                \
+    if (isWholeTexel(L, v_, sum_)) GLINT_STORE_AT(L, v_, sum_ / footprintArea(L, v_)) \
+  }
 
 // The last workgroup: the merged edge texels of levels 1..6, and levels 7.. from the tiles' sums. One
 // store for every level (storeLevel expands to a switch over the levels: one call site keeps the shader
@@ -175,7 +193,7 @@ bool interiorTile;
 vec4 baseTexel(uvec2 p) {
   if (!interiorTile && (p.x >= pc.width || p.y >= pc.height)) return vec4(0.0);
   vec4 n = decodeBase(ivec2(p));
-  storeLevel(0u, p, n);
+  GLINT_STORE_AT(0, p, n)
   return n;
 }
 
@@ -190,7 +208,7 @@ vec4 baseBlock(uvec2 at) {
   for (uint q = 0u; q < 4u; ++q) {
     uvec2 corner = at + 2u * uvec2(q & 1u, q >> 1u);
     vec4 quad = baseQuad(corner);
-    emit(1u, corner / 2u, quad);
+    GLINT_EMIT(1, corner / 2u, quad)
     sum += quad;
   }
   return sum;
@@ -208,18 +226,18 @@ void main() {
   for (uint j = 0u; j < kBlocks * kBlocks; ++j) {
     uvec2 b = uvec2((j & 1u) | ((j >> 1u) & 2u), ((j >> 1u) & 1u) | ((j >> 2u) & 2u));
     vec4 sum2 = baseBlock(origin + 4u * b);
-    emit(2u, origin / 4u + b, sum2);
+    GLINT_EMIT(2, origin / 4u + b, sum2)
     sum3 += sum2;
     if (kBlocks == 1u) {
       top = sum3;
     } else if ((j & 3u) == 3u) {
-      emit(3u, origin / 8u + b / 2u, sum3);
+      GLINT_EMIT(3, origin / 8u + b / 2u, sum3)
       top += sum3;
       sum3 = vec4(0.0);
     }
   }
   // The invocation's own texel is at level 2 (1 block), 3 (2 x 2) or 4 (4 x 4 blocks).
-  if (kBlocks == 4u) emit(4u, origin / 16u, top);
+  if (kBlocks == 4u) GLINT_EMIT(4, origin / 16u, top)
 
   // The rest of the tile, up to level 6, through shared memory: each step halves the side. Written out
   // step by step (not looped) so that every level is a constant where it is stored.
@@ -228,18 +246,18 @@ void main() {
   else sums4[t.y * 4u + t.x] = top;
   barrier();
   if (kBlocks == 1u) {
-    GLINT_REDUCE(sums2, sums3, 8u, 3u)
+    GLINT_REDUCE(sums2, sums3, 8u, 3)
     barrier();
   }
   if (kBlocks <= 2u) {
-    GLINT_REDUCE(sums3, sums4, 4u, 4u)
+    GLINT_REDUCE(sums3, sums4, 4u, 4)
     barrier();
   }
-  GLINT_REDUCE(sums4, sums5, 2u, 5u)
+  GLINT_REDUCE(sums4, sums5, 2u, 5)
   barrier();
   if (t.x == 0u && t.y == 0u) {
     vec4 sum = sums5[0] + sums5[1] + sums5[2] + sums5[3];
-    emit(6u, tile, sum);
+    GLINT_EMIT(6, tile, sum)
     scratch.sums[tile.y * pc.tilesX + tile.x] = sum;
   }
 
