@@ -2,6 +2,7 @@
 #include <glint/toksvig_mip_generator.h>
 #include <glint_shaders/toksvig_mips_per_level_comp.spv.h>
 #include <glint_shaders/toksvig_mips_single_pass_comp.spv.h>
+#include <glint_shaders/toksvig_mips_single_pass_packed_comp.spv.h>
 
 #include <cmath>
 #include <cstdio>
@@ -122,6 +123,18 @@ VkFormat hostFormat(NormalEncoding encoding) {
   return encoding == NormalEncoding::rgb8Unorm ? VK_FORMAT_R8G8B8A8_UNORM : formatsFor(encoding).front();
 }
 
+// The single pass reads host RGBA8 (and widened RGB8) texels four at a time, from an RGBA32UI image a
+// quarter as wide (toksvig_mips_single_pass.glsl says why); not with a roughness map, which that shader
+// variant does not read.
+constexpr VkFormat kPackedFormat = VK_FORMAT_R32G32B32A32_UINT;
+bool readsPacked(const ToksvigMipGeneratorDesc& desc) {
+  const NormalEncoding encoding = desc.decoding.encoding;
+  return desc.path == MipPath::singlePass && desc.source == MipSource::host &&
+         (encoding == NormalEncoding::rgba8Unorm || encoding == NormalEncoding::rgb8Unorm) &&
+         (desc.roughness == RoughnessSource::none || desc.roughness == RoughnessSource::constant);
+}
+uint32_t packedWidth(uint32_t width) { return (width + 3) / 4; }
+
 uint32_t decodeMode(NormalEncoding encoding) {
   if (isTwoChannel(encoding)) return gpu::kToksvigDecodeUnormXy;
   if (encoding == NormalEncoding::rgba16Float || encoding == NormalEncoding::rgba32Float)
@@ -209,7 +222,8 @@ Status validate(const detail::ContextState& context, const ToksvigMipGeneratorDe
                                                              toString(encoding) + " (" + accepted + ")");
     if (Status s = checkSampleable(context, desc.sourceImage.format, d + ".sourceImage.format"); !s) return s;
   } else if (desc.source == MipSource::host) {
-    if (Status s = checkSampleable(context, hostFormat(encoding), d + ".decoding.encoding " + toString(encoding) +
+    if (Status s = checkSampleable(context, readsPacked(desc) ? kPackedFormat : hostFormat(encoding),
+                                   d + ".decoding.encoding " + toString(encoding) +
                                                                       " needs");
         !s)
       return s;
@@ -291,6 +305,7 @@ struct ToksvigMipGenerator::State {
   VkImageView engineSourceView = VK_NULL_HANDLE;
   VkImageView engineRoughnessView = VK_NULL_HANDLE;
   bool roughnessIsSource = false;  // one engine image holds both (e.g. normal xy in RG, roughness in B)
+  bool packed = false;             // readsPacked(desc): hostSource is RGBA32UI, four texels in each
   detail::GpuImage hostSource;
   detail::GpuBuffer hostSourceStaging;
   ImageState hostSourceState;
@@ -416,13 +431,15 @@ Status ToksvigMipGenerator::State::createOutputs() {
 
   if (desc.source == MipSource::host) {
     Result<detail::GpuImage> image =
-        createChain(hostFormat(desc.decoding.encoding), w, h, 1,
-                    VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "normal map upload", nullptr);
+        packed ? createChain(kPackedFormat, packedWidth(w), h, 1, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                             "normal map upload (4 texels a texel)", nullptr)
+               : createChain(hostFormat(desc.decoding.encoding), w, h, 1,
+                             VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "normal map upload", nullptr);
     if (!image) return image.status();
     hostSource = image.value();
-    const uint32_t texelBytes = detail::bytesPerTexel(hostSource.format);
+    const uint32_t texelBytes = packed ? 16 : detail::bytesPerTexel(hostSource.format);  // resources.cpp lists no UINT32x4
     Result<detail::GpuBuffer> staging =
-        detail::createBuffer(*context, VkDeviceSize(w) * h * texelBytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
+        detail::createBuffer(*context, VkDeviceSize(hostSource.width) * h * texelBytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                              detail::MemoryUse::hostVisible, "normal map staging");
     if (!staging) return staging.status();
     hostSourceStaging = staging.value();
@@ -529,7 +546,8 @@ Status ToksvigMipGenerator::State::createPipeline() {
   };
   detail::ComputePipelineDesc pipelineDesc;
   pipelineDesc.name = desc.path == MipPath::singlePass ? "Toksvig mips (single pass)" : "Toksvig mips (per level)";
-  pipelineDesc.spirv = desc.path == MipPath::singlePass ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_comp)
+  pipelineDesc.spirv = packed                            ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_packed_comp)
+                       : desc.path == MipPath::singlePass ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_comp)
                                                         : std::span<const uint32_t>(spirv::toksvig_mips_per_level_comp);
   pipelineDesc.bindings = bindings;
   pipelineDesc.pushConstantSize = sizeof(gpu::ToksvigMipConstants);
@@ -584,6 +602,7 @@ Status ToksvigMipGenerator::State::writeDescriptors() {
 
 Status ToksvigMipGenerator::State::create() {
   levels = reference::mipLevelCount(desc.width, desc.height);
+  packed = readsPacked(desc);
   blockSide = desc.singlePassBlockSide != 0 ? desc.singlePassBlockSide
               : context->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 4;
   constants.width = desc.width;
@@ -676,14 +695,28 @@ void ToksvigMipGenerator::State::recordUploads(VkCommandBuffer cmd, const Toksvi
   const bool uploadRoughness = desc.roughness == RoughnessSource::host && !record.hostRoughness.empty();
   if (uploadSource) {
     std::byte* staging = static_cast<std::byte*>(hostSourceStaging.mapped);
+    const std::byte* texels = record.hostPixels.data();
+    const size_t width = desc.width, height = desc.height;
+    // Rows of the upload image: as many RGBA8 texels as its width holds (packed: 4 a texel, the padding
+    // after the last texel of a row zero; the shader never reads it as a normal).
+    const size_t rowTexels = packed ? 4 * size_t(hostSource.width) : width;
     if (desc.decoding.encoding == NormalEncoding::rgb8Unorm) {
-      const size_t texels = size_t(desc.width) * desc.height;
-      for (size_t i = 0; i < texels; ++i) {
-        std::memcpy(staging + 4 * i, record.hostPixels.data() + 3 * i, 3);
-        staging[4 * i + 3] = std::byte{255};
+      for (size_t y = 0; y < height; ++y) {
+        std::byte* row = staging + 4 * rowTexels * y;
+        for (size_t x = 0; x < width; ++x) {
+          std::memcpy(row + 4 * x, texels + 3 * (y * width + x), 3);
+          row[4 * x + 3] = std::byte{255};
+        }
+        std::memset(row + 4 * width, 0, 4 * (rowTexels - width));
+      }
+    } else if (rowTexels != width) {
+      const size_t rowBytes = width * bytesPerTexel(desc.decoding.encoding);
+      for (size_t y = 0; y < height; ++y) {
+        std::memcpy(staging + 4 * rowTexels * y, texels + rowBytes * y, rowBytes);
+        std::memset(staging + 4 * rowTexels * y + rowBytes, 0, 4 * rowTexels - rowBytes);
       }
     } else {
-      std::memcpy(staging, record.hostPixels.data(), record.hostPixels.size());
+      std::memcpy(staging, texels, record.hostPixels.size());
     }
     toCopy.push_back(detail::imageBarrier(hostSource.image, discarding(hostSourceState), kUploadDestination));
   }

@@ -21,4 +21,5 @@ glint_embed_shaders(
     toksvig_functions_test.comp
     toksvig_mips_per_level.comp
     toksvig_mips_single_pass.comp
+    toksvig_mips_single_pass_packed.comp
 )

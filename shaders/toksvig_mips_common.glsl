@@ -15,10 +15,6 @@ layout(constant_id = 0) const uint kDecode = kToksvigDecodeUnormXyz;
 layout(constant_id = 1) const uint kRoughness = kToksvigRoughnessNone;
 layout(constant_id = 2) const bool kWriteFactor = false;
 
-// Read with texelFetch: the sampler is never used to filter. UNORM formats arrive as c / (2^bits - 1).
-layout(binding = 0) uniform sampler2D sourceMap;
-layout(binding = 1) uniform sampler2D roughnessMap;  // the source again when there is no roughness map
-
 layout(push_constant) uniform Block { ToksvigMipConstants pc; };
 
 uint mipSize(uint size, uint level) { return max(size >> level, 1u); }
@@ -33,9 +29,9 @@ float footprintArea(uint level, uvec2 p) {
   return float(footprintSize(pc.width, level, p.x)) * float(footprintSize(pc.height, level, p.y));
 }
 
-// xyz: the decoded base normal (glint/normal_map.h); w: the base alpha^2 when a roughness map is read.
-vec4 decodeBase(ivec2 p) {
-  vec4 texel = texelFetch(sourceMap, p, 0);
+// The decoded base normal (glint/normal_map.h) from a texel as the sampler returns it (UNORM formats
+// as c / (2^bits - 1)).
+vec3 decodeNormal(vec4 texel) {
   vec3 n;
   if (kDecode == kToksvigDecodeFloatXyz) {
     n = texel.xyz;
@@ -59,6 +55,17 @@ vec4 decodeBase(ivec2 p) {
       n = scaled / length(scaled);
     }
   }
+  return n;
+}
+
+#ifndef GLINT_TOKSVIG_PACKED_SOURCE
+// Read with texelFetch: the sampler is never used to filter.
+layout(binding = 0) uniform sampler2D sourceMap;
+layout(binding = 1) uniform sampler2D roughnessMap;  // the source again when there is no roughness map
+
+// xyz: the decoded base normal; w: the base alpha^2 when a roughness map is read.
+vec4 decodeBase(ivec2 p) {
+  vec3 n = decodeNormal(texelFetch(sourceMap, p, 0));
   float alphaSquared = 0.0;
   if (kRoughness == kToksvigRoughnessMap) {
     float roughness = texelFetch(roughnessMap, p, 0)[pc.roughnessChannel];
@@ -68,6 +75,7 @@ vec4 decodeBase(ivec2 p) {
   }
   return vec4(n, alphaSquared);
 }
+#endif
 
 // mean: the average over a texel's footprint of decodeBase (fp32). The outputs:
 // normals (Na, 1 - |Na|), computed before fp16 storage so the shortening keeps its precision.

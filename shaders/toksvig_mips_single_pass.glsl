@@ -1,0 +1,324 @@
+// The body of toksvig_mips_single_pass.comp and toksvig_mips_single_pass_packed.comp (which defines
+// GLINT_TOKSVIG_PACKED_SOURCE: host RGBA8 texels uploaded four to an RGBA32UI texel, see below).
+#ifndef GLINT_TOKSVIG_MIPS_SINGLE_PASS_GLSL
+#define GLINT_TOKSVIG_MIPS_SINGLE_PASS_GLSL
+
+#include "toksvig_mips_common.glsl"
+
+// The whole chain in one dispatch.
+//
+// Sums over a "virtual" pyramid: virtual texel v of level L sums the base texels [v 2^L, (v + 1) 2^L)
+// clipped to the image, on a grid of ceil(size / 2^L). It reduces by plain 2 x 2 sums, so a workgroup
+// can build levels 1..6 of a 64 x 64 tile on its own. A real texel of level L (floor sizing) is the same
+// as its virtual texel, except the last column (row) when the virtual grid is one wider (taller): that
+// texel's footprint also takes the next virtual texel, which may lie in another tile. Such texels go to
+// an edge list in the scratch buffer instead of the image; so do the tiles' level-6 sums.
+//
+// The last workgroup to finish (an atomic counter, reset to 0 by the host before the dispatch) then
+// merges the edge texels and builds levels 7 and up from the level-6 sums. Every level is the plain
+// average of the base texels it covers, like the reference and the per-level path.
+layout(binding = 2, rgba16f) uniform writeonly image2D normalMips[kToksvigMipMaxLevels];
+layout(binding = 3, rg16f) uniform writeonly image2D factorMips[kToksvigMipMaxLevels];
+layout(binding = 4, r16f) uniform writeonly image2D alphaMips[kToksvigMipMaxLevels];
+
+// Coherent: written by every workgroup, read by the last one.
+layout(binding = 5, std430) coherent buffer Scratch {
+  uint finishedGroups;
+  uint padding[3];
+  // tiles (level-6 sums, tilesX * tilesY), then levels 7.. (virtual grids), then the edge lists of
+  // levels 1..6 (for each level: two columns of its virtual height, then two rows of its virtual width)
+  vec4 sums[];
+} scratch;
+
+// Each invocation reduces kBlocks x kBlocks blocks of 4 x 4 base texels on its own; the workgroup is
+// 64 / (4 kBlocks) invocations a side. 1 suits GPUs (256 invocations); on CPU devices such as lavapipe
+// every workgroup barrier resumes each of the workgroup's subgroups in turn, so fewer invocations and
+// barriers pay: 2 (64 invocations, 3 barriers) measured fastest there.
+layout(constant_id = 3) const uint kBlocks = 1u;
+layout(constant_id = 4) const uint kSide = 16u;  // 64 / (4 kBlocks), the workgroup size
+layout(local_size_x_id = 4, local_size_y_id = 4) in;
+
+// The tile's sums of levels 2..5 (those above the invocations' own), rows of 16, 8, 4 and 2.
+shared vec4 sums2[256];
+shared vec4 sums3[64];
+shared vec4 sums4[16];
+shared vec4 sums5[4];
+
+// One step of the tile's reduction: level `level` (width x width texels of the tile) from the level below.
+#define GLINT_REDUCE(below, to, width, level)                                                        \
+  if (t.x < width && t.y < width) {                                                                  \
+    uint first = 4u * width * t.y + 2u * t.x;                                                        \
+    vec4 sum = below[first] + below[first + 1u] + below[first + 2u * width] + below[first + 2u * width + 1u]; \
+    GLINT_EMIT(level, tile * width + t, sum)                                                         \
+    to[t.y * width + t.x] = sum;                                                                     \
+  }
+shared bool isLastGroup;
+
+uint virtualSize(uint size, uint level) { return (size + (1u << level) - 1u) >> level; }
+uvec2 virtualSize2(uint level) { return uvec2(virtualSize(pc.width, level), virtualSize(pc.height, level)); }
+uvec2 mipSize2(uint level) { return uvec2(mipSize(pc.width, level), mipSize(pc.height, level)); }
+
+// Where levels above the tiles start in scratch.sums (level >= kToksvigMipTileLevels + 1).
+uint upperOffset(uint level) {
+  uint offset = pc.tilesX * pc.tilesY;
+  for (uint l = kToksvigMipTileLevels + 1u; l < level; ++l) offset += virtualSize(pc.width, l) * virtualSize(pc.height, l);
+  return offset;
+}
+// Where the edge lists of tile level `level` (1..6) start: computed once per invocation (main), since
+// every store site would otherwise inline the loops.
+uint edgeStart[kToksvigMipTileLevels + 1u];
+void computeEdgeStarts() {
+  uint offset = upperOffset(max(pc.levelCount, kToksvigMipTileLevels + 1u));
+  [[dont_unroll]] for (uint l = 1u; l <= kToksvigMipTileLevels; ++l) {
+    edgeStart[l] = offset;
+    offset += 2u * (virtualSize(pc.width, l) + virtualSize(pc.height, l));
+  }
+}
+uint edgeOffset(uint level) { return edgeStart[level]; }
+// Column k (0: the last real column, 1: the virtual one after it), virtual row y.
+uint edgeColumn(uint level, uint k, uint y) { return edgeOffset(level) + 2u * y + k; }
+// Row k, virtual column x.
+uint edgeRow(uint level, uint x, uint k) { return edgeOffset(level) + 2u * virtualSize(pc.height, level) + k * virtualSize(pc.width, level) + x; }
+
+#define GLINT_STORE_CASE(images, i, value) \
+  case i: imageStore(images[i], q, value); break;
+#define GLINT_STORE(images, value)                                                                          \
+  switch (level) {                                                                                          \
+    GLINT_STORE_CASE(images, 0, value) GLINT_STORE_CASE(images, 1, value) GLINT_STORE_CASE(images, 2, value)    \
+    GLINT_STORE_CASE(images, 3, value) GLINT_STORE_CASE(images, 4, value) GLINT_STORE_CASE(images, 5, value)    \
+    GLINT_STORE_CASE(images, 6, value) GLINT_STORE_CASE(images, 7, value) GLINT_STORE_CASE(images, 8, value)    \
+    GLINT_STORE_CASE(images, 9, value) GLINT_STORE_CASE(images, 10, value) GLINT_STORE_CASE(images, 11, value)  \
+    GLINT_STORE_CASE(images, 12, value) GLINT_STORE_CASE(images, 13, value) GLINT_STORE_CASE(images, 14, value) \
+    GLINT_STORE_CASE(images, 15, value)                                                                     \
+  }
+
+// The images are indexed by constants only (a switch): dynamic indexing of storage image arrays is a
+// device feature glint does not ask for.
+void storeLevel(uint level, uvec2 p, vec4 mean) {
+  ivec2 q = ivec2(p);
+  GLINT_STORE(normalMips, normalTexel(mean))
+  if (kWriteFactor) { GLINT_STORE(factorMips, factorTexel(mean)) }
+  if (kRoughness != kToksvigRoughnessNone) { GLINT_STORE(alphaMips, alphaTexel(mean)) }
+}
+
+// Stores with a constant level: the image is picked at compile time. Every call of a function is
+// inlined, and a switch over the levels at each of the ~70 sites that store made the shader lavapipe
+// compiles about ten times larger (its pipeline took 190-270 ms to create).
+#define GLINT_STORE_AT(L, p, mean)                                                  \
+  {                                                                                 \
+    ivec2 q_ = ivec2(p);                                                            \
+    vec4 mean_ = (mean);                                                            \
+    imageStore(normalMips[L], q_, normalTexel(mean_));                              \
+    if (kWriteFactor) imageStore(factorMips[L], q_, factorTexel(mean_));            \
+    if (kRoughness != kToksvigRoughnessNone) imageStore(alphaMips[L], q_, alphaTexel(mean_)); \
+  }
+
+// A virtual texel's sum, from the tile that holds it: true when the real texel is wholly this virtual
+// texel (the caller stores it); otherwise it is outside the chain, or it also takes a virtual texel from
+// beyond the tile and goes to the edge lists.
+bool isWholeTexel(uint level, uvec2 v, vec4 sum) {
+  uvec2 grid = virtualSize2(level);
+  if (level >= pc.levelCount || v.x >= grid.x || v.y >= grid.y) return false;
+  uvec2 size = mipSize2(level);
+  bool mergeX = grid.x > size.x && v.x + 1u >= size.x;
+  bool mergeY = grid.y > size.y && v.y + 1u >= size.y;
+  if (mergeX) {
+    scratch.sums[edgeColumn(level, v.x - (size.x - 1u), v.y)] = sum;
+  } else if (mergeY) {
+    scratch.sums[edgeRow(level, v.x, v.y - (size.y - 1u))] = sum;
+  }
+  return !mergeX && !mergeY;
+}
+#define GLINT_EMIT(L, v, sum)                                                         \
+  {                                                                                   \
+    uvec2 v_ = (v);                                                                   \
+    vec4 sum_ = (sum);                                                                \
+    if (isWholeTexel(L, v_, sum_)) GLINT_STORE_AT(L, v_, sum_ / footprintArea(L, v_)) \
+  }
+
+// The last workgroup: the merged edge texels of levels 1..6, and levels 7.. from the tiles' sums. One
+// store for every level (storeLevel expands to a switch over the levels: one call site keeps the shader
+// small, and its compilation quick).
+void finishChain() {
+  const uint invocations = kSide * kSide;
+  uint self = gl_LocalInvocationIndex;
+  for (uint level = 1u; level < pc.levelCount; ++level) {
+    uvec2 grid = virtualSize2(level);
+    uvec2 size = mipSize2(level);
+    bool upper = level > kToksvigMipTileLevels;
+    uint to = upper ? upperOffset(level) : 0u;
+    if (upper) {
+      uvec2 below = virtualSize2(level - 1u);
+      uint from = level == kToksvigMipTileLevels + 1u ? 0u : upperOffset(level - 1u);
+      for (uint i = self; i < grid.x * grid.y; i += invocations) {
+        uvec2 v = uvec2(i % grid.x, i / grid.x);
+        vec4 sum = vec4(0.0);
+        for (uint dy = 0u; dy < 2u; ++dy)
+          for (uint dx = 0u; dx < 2u; ++dx) {
+            uvec2 c = 2u * v + uvec2(dx, dy);
+            if (c.x < below.x && c.y < below.y) sum += scratch.sums[from + c.y * below.x + c.x];
+          }
+        scratch.sums[to + i] = sum;
+      }
+      memoryBarrierBuffer();
+      barrier();
+    }
+    // What this group writes of the level: all of an upper level; of a tile level, the last column and
+    // then the last row, where they take a virtual texel from beyond a tile.
+    bool mergeX = grid.x > size.x;
+    bool mergeY = grid.y > size.y;
+    uint columnTexels = !upper && mergeX ? size.y : 0u;
+    uint rowTexels = !upper && mergeY ? (mergeX ? size.x - 1u : size.x) : 0u;
+    uint texels = upper ? size.x * size.y : columnTexels + rowTexels;
+    for (uint i = self; i < texels; i += invocations) {
+      uvec2 p;
+      vec4 sum = vec4(0.0);
+      if (upper) {
+        p = uvec2(i % size.x, i / size.x);
+        // Itself, and the virtual texel after it on a last column or row whose virtual grid is larger.
+        uvec2 last = uvec2(p.x + 1u == size.x ? grid.x - 1u : p.x, p.y + 1u == size.y ? grid.y - 1u : p.y);
+        for (uint y = p.y; y <= last.y; ++y)
+          for (uint x = p.x; x <= last.x; ++x) sum += scratch.sums[to + y * grid.x + x];
+      } else if (i < columnTexels) {
+        p = uvec2(size.x - 1u, i);
+        uint rows = mergeY && i + 1u == size.y ? 2u : 1u;
+        for (uint k = 0u; k < rows; ++k)
+          sum += scratch.sums[edgeColumn(level, 0u, p.y + k)] + scratch.sums[edgeColumn(level, 1u, p.y + k)];
+      } else {
+        p = uvec2(i - columnTexels, size.y - 1u);
+        sum = scratch.sums[edgeRow(level, p.x, 0u)] + scratch.sums[edgeRow(level, p.x, 1u)];
+      }
+      storeLevel(level, p, sum / footprintArea(level, p));
+    }
+  }
+}
+
+// Whether the workgroup's tile lies wholly inside the image: then no texel needs the bounds test.
+bool interiorTile;
+
+#ifdef GLINT_TOKSVIG_PACKED_SOURCE
+// Host RGBA8 texels, four consecutive texels of a row in one RGBA32UI texel (x: the leftmost). On
+// lavapipe a texel fetch costs about as much as decoding and storing the texel it returns, and a
+// 2048 x 2048 map took half as long to decode with one fetch for four texels. No roughness map here.
+layout(binding = 0) uniform usampler2D packedSource;
+
+// Decodes base texel p from its RGBA8 word (zero outside the image) and writes it as level 0.
+vec4 packedTexel(uint word, uvec2 p) {
+  if (!interiorTile && (p.x >= pc.width || p.y >= pc.height)) return vec4(0.0);
+  vec4 n = vec4(decodeNormal(unpackUnorm4x8(word)), 0.0);
+  GLINT_STORE_AT(0, p, n)
+  return n;
+}
+
+// The 4 x 4 base texels at `at` (x a multiple of 4): level 0, the four level-1 texels they make, and
+// their sum. Two rows at a time: one fetch per row gives two level-1 texels.
+vec4 baseBlock(uvec2 at) {
+  vec4 sum = vec4(0.0);
+  [[dont_unroll]] for (uint half_ = 0u; half_ < 2u; ++half_) {
+    uvec2 p = at + uvec2(0u, 2u * half_);
+    bool inside = interiorTile || p.x < pc.width;
+    uvec4 top = inside && (interiorTile || p.y < pc.height) ? texelFetch(packedSource, ivec2(p.x >> 2u, p.y), 0) : uvec4(0u);
+    uvec4 bottom = inside && (interiorTile || p.y + 1u < pc.height) ? texelFetch(packedSource, ivec2(p.x >> 2u, p.y + 1u), 0) : uvec4(0u);
+    vec4 left = packedTexel(top.x, p) + packedTexel(top.y, p + uvec2(1u, 0u)) + packedTexel(bottom.x, p + uvec2(0u, 1u)) +
+                packedTexel(bottom.y, p + uvec2(1u, 1u));
+    vec4 right = packedTexel(top.z, p + uvec2(2u, 0u)) + packedTexel(top.w, p + uvec2(3u, 0u)) +
+                 packedTexel(bottom.z, p + uvec2(2u, 1u)) + packedTexel(bottom.w, p + uvec2(3u, 1u));
+    GLINT_EMIT(1, p / 2u, left)
+    GLINT_EMIT(1, p / 2u + uvec2(1u, 0u), right)
+    sum += left + right;
+  }
+  return sum;
+}
+#else
+// Decodes base texel p (zero outside the image) and writes it as level 0.
+vec4 baseTexel(uvec2 p) {
+  if (!interiorTile && (p.x >= pc.width || p.y >= pc.height)) return vec4(0.0);
+  vec4 n = decodeBase(ivec2(p));
+  GLINT_STORE_AT(0, p, n)
+  return n;
+}
+
+// The sum of the 2 x 2 base texels at q (a level-1 virtual texel).
+vec4 baseQuad(uvec2 q) {
+  return baseTexel(q) + baseTexel(q + uvec2(1u, 0u)) + baseTexel(q + uvec2(0u, 1u)) + baseTexel(q + uvec2(1u, 1u));
+}
+
+// The 4 x 4 base texels at `at`: level 0, the four level-1 texels they make, and their sum.
+vec4 baseBlock(uvec2 at) {
+  vec4 sum = vec4(0.0);
+  [[dont_unroll]] for (uint q = 0u; q < 4u; ++q) {
+    uvec2 corner = at + 2u * uvec2(q & 1u, q >> 1u);
+    vec4 quad = baseQuad(corner);
+    GLINT_EMIT(1, corner / 2u, quad)
+    sum += quad;
+  }
+  return sum;
+}
+#endif
+
+void main() {
+  uvec2 tile = gl_WorkGroupID.xy;
+  uvec2 t = gl_LocalInvocationID.xy;
+  uvec2 origin = tile * kToksvigMipTileSize + t * (4u * kBlocks);
+  computeEdgeStarts();
+  interiorTile = all(lessThanEqual((tile + 1u) * kToksvigMipTileSize, uvec2(pc.width, pc.height)));
+
+  // The invocation's kBlocks x kBlocks blocks of 4 x 4 base texels, in Morton order so that every four
+  // consecutive blocks make one level-3 texel. Sums accumulate in plain variables.
+  vec4 sum3 = vec4(0.0), top = vec4(0.0);
+  for (uint j = 0u; j < kBlocks * kBlocks; ++j) {
+    uvec2 b = uvec2((j & 1u) | ((j >> 1u) & 2u), ((j >> 1u) & 1u) | ((j >> 2u) & 2u));
+    vec4 sum2 = baseBlock(origin + 4u * b);
+    GLINT_EMIT(2, origin / 4u + b, sum2)
+    sum3 += sum2;
+    if (kBlocks == 1u) {
+      top = sum3;
+    } else if ((j & 3u) == 3u) {
+      GLINT_EMIT(3, origin / 8u + b / 2u, sum3)
+      top += sum3;
+      sum3 = vec4(0.0);
+    }
+  }
+  // The invocation's own texel is at level 2 (1 block), 3 (2 x 2) or 4 (4 x 4 blocks).
+  if (kBlocks == 4u) GLINT_EMIT(4, origin / 16u, top)
+
+  // The rest of the tile, up to level 6, through shared memory: each step halves the side. Written out
+  // step by step (not looped) so that every level is a constant where it is stored.
+  if (kBlocks == 1u) sums2[t.y * 16u + t.x] = top;
+  else if (kBlocks == 2u) sums3[t.y * 8u + t.x] = top;
+  else sums4[t.y * 4u + t.x] = top;
+  barrier();
+  if (kBlocks == 1u) {
+    GLINT_REDUCE(sums2, sums3, 8u, 3)
+    barrier();
+  }
+  if (kBlocks <= 2u) {
+    GLINT_REDUCE(sums3, sums4, 4u, 4)
+    barrier();
+  }
+  GLINT_REDUCE(sums4, sums5, 2u, 5)
+  barrier();
+  if (t.x == 0u && t.y == 0u) {
+    vec4 sum = sums5[0] + sums5[1] + sums5[2] + sums5[3];
+    GLINT_EMIT(6, tile, sum)
+    scratch.sums[tile.y * pc.tilesX + tile.x] = sum;
+  }
+
+  // Hand the tile's scratch writes to whichever workgroup finishes last. Each invocation releases its
+  // own writes at device scope, the workgroup barrier orders them before invocation 0's counter
+  // increment, and that increment is itself acquire-release at device scope: the last group's
+  // increment reads every earlier one's, so all their writes happen before what it reads next.
+  memoryBarrier(gl_ScopeDevice, gl_StorageSemanticsBuffer, gl_SemanticsRelease);
+  barrier();
+  if (t.x == 0u && t.y == 0u) {
+    uint finished = atomicAdd(scratch.finishedGroups, 1u, gl_ScopeDevice, gl_StorageSemanticsBuffer,
+                              gl_SemanticsAcquireRelease);
+    isLastGroup = finished + 1u == pc.tilesX * pc.tilesY;
+  }
+  barrier();
+  if (!isLastGroup) return;
+  memoryBarrier(gl_ScopeDevice, gl_StorageSemanticsBuffer, gl_SemanticsAcquire);
+  finishChain();
+}
+
+#endif
