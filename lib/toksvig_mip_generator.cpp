@@ -523,7 +523,19 @@ struct Specialization {
   VkBool32 writeFactor;
   uint32_t blocks;  // single pass: 4 x 4 blocks an invocation reduces, a side
   uint32_t side;    // single pass: invocations a side of the workgroup
+  uint32_t levelCount;
+  VkBool32 tileEdges;
 };
+
+// Whether a tile level's last column or row takes a virtual texel from beyond its tile
+// (toksvig_mips_single_pass.glsl): a virtual grid one wider or taller than the level.
+bool hasTileEdges(uint32_t width, uint32_t height, uint32_t levels) {
+  for (uint32_t level = 1; level <= gpu::kToksvigMipTileLevels && level < levels; ++level)
+    if (virtualSize(width, level) > reference::mipSize(width, level) ||
+        virtualSize(height, level) > reference::mipSize(height, level))
+      return true;
+  return false;
+}
 
 }  // namespace
 
@@ -537,12 +549,16 @@ Status ToksvigMipGenerator::State::createPipeline() {
   specialization.writeFactor = desc.exponent > 0.0f;
   specialization.blocks = blockSide / 4;
   specialization.side = gpu::kToksvigMipTileSize / blockSide;
+  specialization.levelCount = levels;
+  specialization.tileEdges = hasTileEdges(desc.width, desc.height, levels);
   const VkSpecializationMapEntry entries[] = {
       {0, offsetof(Specialization, decode), sizeof(uint32_t)},
       {1, offsetof(Specialization, roughness), sizeof(uint32_t)},
       {2, offsetof(Specialization, writeFactor), sizeof(VkBool32)},
       {3, offsetof(Specialization, blocks), sizeof(uint32_t)},
       {4, offsetof(Specialization, side), sizeof(uint32_t)},
+      {5, offsetof(Specialization, levelCount), sizeof(uint32_t)},
+      {6, offsetof(Specialization, tileEdges), sizeof(VkBool32)},
   };
   detail::ComputePipelineDesc pipelineDesc;
   pipelineDesc.name = desc.path == MipPath::singlePass ? "Toksvig mips (single pass)" : "Toksvig mips (per level)";

@@ -36,6 +36,12 @@ layout(binding = 5, std430) coherent buffer Scratch {
 // barriers pay: 2 (64 invocations, 3 barriers) measured fastest there.
 layout(constant_id = 3) const uint kBlocks = 1u;
 layout(constant_id = 4) const uint kSide = 16u;  // 64 / (4 kBlocks), the workgroup size
+// The chain's shape, fixed by the size at create time, so that lavapipe compiles only what the map needs:
+// its level count (the levels the last workgroup's store switch has cases for), and whether any tile
+// level (1..6) has a last column or row that takes a virtual texel from beyond its tile (never for a
+// power-of-two map; then the edge lists are never written or read).
+layout(constant_id = 5) const uint kLevelCount = kToksvigMipMaxLevels;
+layout(constant_id = 6) const bool kTileEdges = true;
 layout(local_size_x_id = 4, local_size_y_id = 4) in;
 
 // The tile's sums of levels 2..5 (those above the invocations' own), rows of 16, 8, 4 and 2.
@@ -81,7 +87,7 @@ uint edgeColumn(uint level, uint k, uint y) { return edgeOffset(level) + 2u * y 
 uint edgeRow(uint level, uint x, uint k) { return edgeOffset(level) + 2u * virtualSize(pc.height, level) + k * virtualSize(pc.width, level) + x; }
 
 #define GLINT_STORE_CASE(images, i, value) \
-  case i: imageStore(images[i], q, value); break;
+  case i: if (i < kLevelCount) imageStore(images[i], q, value); break;
 #define GLINT_STORE(images, value)                                                                          \
   switch (level) {                                                                                          \
     GLINT_STORE_CASE(images, 0, value) GLINT_STORE_CASE(images, 1, value) GLINT_STORE_CASE(images, 2, value)    \
@@ -120,8 +126,8 @@ bool isWholeTexel(uint level, uvec2 v, vec4 sum) {
   uvec2 grid = virtualSize2(level);
   if (level >= pc.levelCount || v.x >= grid.x || v.y >= grid.y) return false;
   uvec2 size = mipSize2(level);
-  bool mergeX = grid.x > size.x && v.x + 1u >= size.x;
-  bool mergeY = grid.y > size.y && v.y + 1u >= size.y;
+  bool mergeX = kTileEdges && grid.x > size.x && v.x + 1u >= size.x;
+  bool mergeY = kTileEdges && grid.y > size.y && v.y + 1u >= size.y;
   if (mergeX) {
     scratch.sums[edgeColumn(level, v.x - (size.x - 1u), v.y)] = sum;
   } else if (mergeY) {
@@ -142,7 +148,7 @@ bool isWholeTexel(uint level, uvec2 v, vec4 sum) {
 void finishChain() {
   const uint invocations = kSide * kSide;
   uint self = gl_LocalInvocationIndex;
-  for (uint level = 1u; level < pc.levelCount; ++level) {
+  for (uint level = kTileEdges ? 1u : kToksvigMipTileLevels + 1u; level < pc.levelCount; ++level) {
     uvec2 grid = virtualSize2(level);
     uvec2 size = mipSize2(level);
     bool upper = level > kToksvigMipTileLevels;
@@ -179,12 +185,12 @@ void finishChain() {
         uvec2 last = uvec2(p.x + 1u == size.x ? grid.x - 1u : p.x, p.y + 1u == size.y ? grid.y - 1u : p.y);
         for (uint y = p.y; y <= last.y; ++y)
           for (uint x = p.x; x <= last.x; ++x) sum += scratch.sums[to + y * grid.x + x];
-      } else if (i < columnTexels) {
+      } else if (kTileEdges && i < columnTexels) {
         p = uvec2(size.x - 1u, i);
         uint rows = mergeY && i + 1u == size.y ? 2u : 1u;
         for (uint k = 0u; k < rows; ++k)
           sum += scratch.sums[edgeColumn(level, 0u, p.y + k)] + scratch.sums[edgeColumn(level, 1u, p.y + k)];
-      } else {
+      } else if (kTileEdges) {
         p = uvec2(i - columnTexels, size.y - 1u);
         sum = scratch.sums[edgeRow(level, p.x, 0u)] + scratch.sums[edgeRow(level, p.x, 1u)];
       }
@@ -266,7 +272,7 @@ void main() {
   // The invocation's kBlocks x kBlocks blocks of 4 x 4 base texels, in Morton order so that every four
   // consecutive blocks make one level-3 texel. Sums accumulate in plain variables.
   vec4 sum3 = vec4(0.0), top = vec4(0.0);
-  for (uint j = 0u; j < kBlocks * kBlocks; ++j) {
+  [[dont_unroll]] for (uint j = 0u; j < kBlocks * kBlocks; ++j) {
     uvec2 b = uvec2((j & 1u) | ((j >> 1u) & 2u), ((j >> 1u) & 1u) | ((j >> 2u) & 2u));
     vec4 sum2 = baseBlock(origin + 4u * b);
     GLINT_EMIT(2, origin / 4u + b, sum2)
