@@ -437,7 +437,7 @@ Status ToksvigMipGenerator::State::createOutputs() {
                              VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "normal map upload", nullptr);
     if (!image) return image.status();
     hostSource = image.value();
-    const uint32_t texelBytes = packed ? 16 : detail::bytesPerTexel(hostSource.format);  // resources.cpp lists no UINT32x4
+    const uint32_t texelBytes = packed ? 16 : detail::bytesPerTexel(hostSource.format);
     Result<detail::GpuBuffer> staging =
         detail::createBuffer(*context, VkDeviceSize(hostSource.width) * h * texelBytes, VK_BUFFER_USAGE_TRANSFER_SRC_BIT,
                              detail::MemoryUse::hostVisible, "normal map staging");
