@@ -71,8 +71,9 @@ enum class RoughnessSource : uint32_t {
 // The two GPU algorithms; both give the same chain. singlePass is one dispatch for the whole chain
 // (each workgroup reduces a 64 x 64 tile to level 6; the last workgroup to finish, found with an atomic
 // counter in a scratch buffer, completes the edges and the levels above). perLevel is one dispatch per
-// level with an fp32 copy of every level. On lavapipe the single pass takes about half the time of the
-// per-level path (a 2048 x 2048 map: README.md has the figures).
+// level with an fp32 copy of every level. On lavapipe the single pass takes about a third of the time
+// of the per-level path for host RGBA8 / RGB8 texels without a roughness map, which it reads four to a
+// fetch; other sources it reads a texel a fetch, about 15% slower (a 2048 x 2048 map: README.md).
 enum class MipPath : uint32_t { singlePass, perLevel };
 
 struct ToksvigMipGeneratorDesc {
