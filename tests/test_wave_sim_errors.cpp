@@ -410,7 +410,7 @@ TEST_CASE("a drop is the stated bump and a moving body conserves the volume", "[
   auto at = [&](const std::vector<float>& v, int x, int y) { return v[size_t(y) * desc.width + x]; };
   CHECK(at(field.current, 20, 10) == Approx(0.3f).epsilon(1e-6));
   CHECK(at(field.current, 22, 10) == Approx(0.3 * 0.75 * 0.75).epsilon(1e-6));  // r = 2
-  CHECK(at(field.current, 23, 13) == Approx(0.3 * std::pow(1 - 18.0 / 16.0, 2) * 0).margin(1e-9));  // r > 4
+  CHECK(at(field.current, 23, 13) == 0.0f);  // r = sqrt(18) > 4: outside
   CHECK(at(field.current, 24, 10) == 0.0f);  // r = 4: on the rim
   CHECK(field.previous == field.current);    // no velocity
   const double dropVolume = test::sum(field.current);

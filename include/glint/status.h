@@ -8,6 +8,7 @@
 
 #include <vulkan/vulkan_core.h>
 
+#include <cassert>
 #include <optional>
 #include <string>
 #include <utility>
@@ -64,12 +65,13 @@ class [[nodiscard]] Result {
   bool ok() const { return value_.has_value(); }
   explicit operator bool() const { return ok(); }
 
-  T& value() & { return *value_; }
-  const T& value() const& { return *value_; }
-  T&& value() && { return std::move(*value_); }
-  T* operator->() { return &*value_; }
-  const T* operator->() const { return &*value_; }
-  T& operator*() & { return *value_; }
+  // The value of a failed Result does not exist: asserted in builds without NDEBUG.
+  T& value() & { return (assert(ok()), *value_); }
+  const T& value() const& { return (assert(ok()), *value_); }
+  T&& value() && { return (assert(ok()), std::move(*value_)); }
+  T* operator->() { return (assert(ok()), &*value_); }
+  const T* operator->() const { return (assert(ok()), &*value_); }
+  T& operator*() & { return (assert(ok()), *value_); }
 
   const Status& status() const { return status_; }
   const std::string& message() const { return status_.message(); }

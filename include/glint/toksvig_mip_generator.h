@@ -9,8 +9,10 @@
 // Outputs, all owned by the generator, with the full mip chain (Vulkan floor sizing, down to 1 x 1):
 // - normalMips(), R16G16B16A16_SFLOAT: (Na.x, Na.y, Na.z, 1 - |Na|). The alpha channel is the shortening of
 //   the average, computed from the fp32 average before fp16 storage: fp16 stores 1 - |Na| to about 1e-3
-//   of its value however close |Na| is to 1, while |Na| itself would sit on fp16's 4.9e-4 grid below 1,
-//   and one step of that grid is already a large change of ft at high exponents (REFERENCE 2.3). In a
+//   of its value down to 6.1e-5 (its smallest normal number) and in steps of 6e-8 below that, while |Na|
+//   itself would sit on fp16's 4.9e-4 grid below 1, and one step of that grid is already a large change
+//   of ft at high exponents (REFERENCE 2.3). The 6e-8 floor moves ft by at most about s * 6e-8: 6e-5 at
+//   s = 1024, 4e-3 at the largest exponent fp16 holds (65504). In a
 //   shader: r = 1.0 - texel.a (then toksvigSpecular(dot(texel.rgb, h), r, s) of glint/toksvig.glsl).
 //   Filtering across texels (bilinear, trilinear) averages A, i.e. the shortening within each texel; the
 //   spread between the texels blended is in length(texel.rgb), so min(1 - A, length(rgb)) keeps both.
