@@ -314,8 +314,8 @@ std::vector<std::byte> bumpyNormals(uint32_t size) {
 struct WaveRow {
   uint32_t size = 0;
   uint32_t gpuSteps = 0, cpuSteps = 0;
-  double bareMsPerStep = 0, waveMsPerStep = 0, waveFullMsPerStep = 0, cpuMsPerStep = 0;
-  double ratio = 0, fullRatio = 0;  // medians of per-run ratios (same run)
+  double bareMsPerStep = 0, waveMsPerStep = 0, waveFullMsPerStep = 0, blockedMsPerStep = 0, cpuMsPerStep = 0;
+  double ratio = 0, fullRatio = 0, blockedRatio = 0;  // medians of per-run ratios (same run)
   uint64_t waveBytes = 0;
   double cellsPerSecond(double msPerStep) const { return msPerStep > 0 ? double(size) * size / (msPerStep * 1e-3) : 0; }
 };
@@ -328,13 +328,17 @@ struct ToksvigVariant {
 
 struct StartupFigures {
   double contextMs = 0, waveSimMs = 0, toksvigMs = 0, specularMs = 0, firstUseMs = 0, pipelineMs = 0;
-  uint32_t pipelines = 0;
+  uint32_t pipelines = 0, wavePipelines = 0;
+  double wavePipelineMs = 0;
   double totalMs() const { return contextMs + waveSimMs + toksvigMs + specularMs; }
   uint64_t waveSimBytes = 0, toksvigBytes = 0, specularBytes = 0;
 };
 
-glint::WaveSimDesc benchWaveDesc(uint32_t size, bool full) {
+// plain and full run one step per dispatch (substepsPerDispatch = 1); `blocked` is the full set-up
+// with temporal blocking (substepsPerDispatch as given, 0: WaveSim's automatic choice).
+glint::WaveSimDesc benchWaveDesc(uint32_t size, bool full, uint32_t substeps = 1) {
   glint::WaveSimDesc desc;
+  desc.substepsPerDispatch = substeps;
   desc.width = desc.height = size;
   desc.courantSquared = 0.25f;
   desc.dampingPerSecond = 0.25f;
@@ -375,12 +379,15 @@ std::string jsonString(const std::string& s) {
 int main(int argc, char** argv) {
   CLI::App app{"glint-bench: times glint's GPU work beside a bare stencil shader and the CPU references."};
   std::string jsonPath, device;
-  bool quick = false;
-  uint32_t runs = 0, frames = 0;
+  bool quick = false, waveOnly = false;
+  uint32_t runs = 0, frames = 0, substeps = 0;
   app.add_option("--json", jsonPath, "also write the figures as JSON to this file");
   app.add_flag("--quick", quick, "a short run (fewer steps, runs and frames) for smoke tests");
   app.add_option("--runs", runs, "timed runs per figure after the warm-up (default 7, --quick 3)")->check(CLI::Range(1u, 1000u));
   app.add_option("--frames", frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
+  app.add_flag("--wave-only", waveOnly, "time only WaveSim (start-up, steps, the pond frame)");
+  app.add_option("--substeps", substeps, "WaveSimDesc.substepsPerDispatch of the blocked column (default 0: automatic)")
+      ->check(CLI::Range(0u, 4u));
   app.add_option("--device", device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
   CLI11_PARSE(app, argc, argv);
   if (runs == 0) runs = quick ? 3 : 7;
@@ -410,29 +417,37 @@ int main(int argc, char** argv) {
     {
       VkDeviceSize before = liveBytes;
       Clock::time_point t = Clock::now();
-      glint::WaveSim sim = take(glint::WaveSim::create(context, benchWaveDesc(128, false)), "WaveSim::create");
+      glint::WaveSim sim = take(glint::WaveSim::create(context, benchWaveDesc(128, false, substeps)), "WaveSim::create");
       startup.waveSimMs = secondsSince(t) * 1e3;
       startup.waveSimBytes = liveBytes - before;
-      before = liveBytes;
-      t = Clock::now();
-      glint::ToksvigMipGenerator mips = take(glint::ToksvigMipGenerator::create(context, benchToksvigDesc(256)), "ToksvigMipGenerator::create");
-      startup.toksvigMs = secondsSince(t) * 1e3;
-      startup.toksvigBytes = liveBytes - before;
-      before = liveBytes;
-      t = Clock::now();
-      glint::SpecularLutBaker lut = take(glint::SpecularLutBaker::create(context, benchLutDesc()), "SpecularLutBaker::create");
-      startup.specularMs = secondsSince(t) * 1e3;
-      startup.specularBytes = liveBytes - before;
+      startup.wavePipelines = pipelinesCreated;
+      startup.wavePipelineMs = pipelineSeconds * 1e3;
+      std::optional<glint::ToksvigMipGenerator> mips;
+      std::optional<glint::SpecularLutBaker> lut;
+      if (!waveOnly) {
+        before = liveBytes;
+        t = Clock::now();
+        mips.emplace(take(glint::ToksvigMipGenerator::create(context, benchToksvigDesc(256)), "ToksvigMipGenerator::create"));
+        startup.toksvigMs = secondsSince(t) * 1e3;
+        startup.toksvigBytes = liveBytes - before;
+        before = liveBytes;
+        t = Clock::now();
+        lut.emplace(take(glint::SpecularLutBaker::create(context, benchLutDesc()), "SpecularLutBaker::create"));
+        startup.specularMs = secondsSince(t) * 1e3;
+        startup.specularBytes = liveBytes - before;
+      }
       startup.pipelines = pipelinesCreated;
       startup.pipelineMs = pipelineSeconds * 1e3;
       const std::vector<std::byte> normals = bumpyNormals(256);
       t = Clock::now();
       take(gpu.submit([&](VkCommandBuffer cmd) {
         sim.recordSteps(cmd, 2);
-        glint::ToksvigMipRecordDesc record;
-        record.hostPixels = normals;
-        take(mips.record(cmd, record), "ToksvigMipGenerator::record");
-        lut.record(cmd);
+        if (mips) {
+          glint::ToksvigMipRecordDesc record;
+          record.hostPixels = normals;
+          take(mips->record(cmd, record), "ToksvigMipGenerator::record");
+        }
+        if (lut) lut->record(cmd);
       }), "first use");
       startup.firstUseMs = secondsSince(t) * 1e3;
     }
@@ -440,6 +455,8 @@ int main(int argc, char** argv) {
                 "of which %u vkCreateComputePipelines %.2f ms (first use of all three: %.1f ms more)\n",
                 startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
                 startup.pipelines, startup.pipelineMs, startup.firstUseMs);
+    std::printf("  WaveSim 128^2 (substepsPerDispatch = %u) made %u pipelines in %.2f ms%s\n", substeps,
+                startup.wavePipelines, startup.wavePipelineMs, waveOnly ? " (--wave-only: no Toksvig or LUT objects)" : "");
     std::printf("memory held: WaveSim 128^2 %llu bytes, ToksvigMipGenerator 256^2 %llu, SpecularLutBaker 3 x 128^2 %llu\n",
                 (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
                 (unsigned long long)startup.specularBytes);
@@ -462,9 +479,12 @@ int main(int argc, char** argv) {
       glint::WaveSim plain = take(glint::WaveSim::create(context, benchWaveDesc(size, false)), "WaveSim::create");
       row.waveBytes = liveBytes - before;
       glint::WaveSim full = take(glint::WaveSim::create(context, benchWaveDesc(size, true)), "WaveSim::create");
+      glint::WaveSim blocked = take(glint::WaveSim::create(context, benchWaveDesc(size, true, substeps)), "WaveSim::create");
       take(plain.setState(pattern), "setState");
       take(full.setState(pattern), "setState");
+      take(blocked.setState(pattern), "setState");
       take(full.setObstacles(rockMask(size)), "setObstacles");
+      take(blocked.setObstacles(rockMask(size)), "setObstacles");
       BareStep bare(gpu, size);
       auto runWave = [&](glint::WaveSim& sim, uint32_t steps) {
         const glint::WaveTimestamps stamps{clock.pool(), 0};
@@ -479,12 +499,16 @@ int main(int argc, char** argv) {
       };
       runWave(plain, row.gpuSteps);  // warm-up (and the uploads)
       runWave(full, row.gpuSteps);
+      runWave(blocked, row.gpuSteps);
       runBare(row.gpuSteps);
-      std::vector<double> bareMs, waveMs, fullMs, ratios, fullRatios;
+      std::vector<double> bareMs, waveMs, fullMs, blockedMs, ratios, fullRatios, blockedRatios;
       for (uint32_t r = 0; r < runs; ++r) {
         const double b = runBare(row.gpuSteps) / row.gpuSteps;
         const double w = runWave(plain, row.gpuSteps) / row.gpuSteps;
         const double f = runWave(full, row.gpuSteps) / row.gpuSteps;
+        const double k = runWave(blocked, row.gpuSteps) / row.gpuSteps;
+        blockedMs.push_back(k);
+        blockedRatios.push_back(b / k);
         bareMs.push_back(b);
         waveMs.push_back(w);
         fullMs.push_back(f);
@@ -496,6 +520,8 @@ int main(int argc, char** argv) {
       row.waveFullMsPerStep = median(fullMs);
       row.ratio = median(ratios);
       row.fullRatio = median(fullRatios);
+      row.blockedMsPerStep = median(blockedMs);
+      row.blockedRatio = median(blockedRatios);
 
       glint::reference::WaveParameters parameters;
       parameters.width = parameters.height = size;
@@ -620,7 +646,7 @@ int main(int argc, char** argv) {
     uint64_t toksvigBytes = 0;
     std::vector<ToksvigVariant> toksvigVariants;
     uint32_t toksvigLevels = 0;
-    {
+    if (!waveOnly) {
       std::printf("Toksvig mip chain 2048 x 2048 and specular LUT ...\n");
       std::fflush(stdout);
       const std::vector<std::byte> normals = bumpyNormals(2048);
@@ -704,23 +730,27 @@ int main(int argc, char** argv) {
     // The table.
     std::printf("\nWaveSim step, GPU timestamps, median of %u runs (plain: reflective edges + damping; full: sponge edges, "
                 "obstacles, damping; bare: examples/bench/bench_bare_step.comp; CPU: glint::reference::WaveReference):\n", runs);
-    std::printf("%6s %6s | %9s %9s %9s %9s | %8s %8s | %9s %9s | %9s | %8s\n", "grid", "steps", "bare", "WaveSim", "full",
-                "CPU", "Wave/bare", "full/bare", "ms/step", "growth", "ns/cell", "B/cell");
-    std::printf("%6s %6s | %9s %9s %9s %9s | %8s %8s | %9s %9s | %9s | %8s\n", "", "", "Mcell/s", "Mcell/s", "Mcell/s",
-                "Mcell/s", "", "", "WaveSim", "vs 128^2", "WaveSim", "WaveSim");
+    std::printf("  (plain and full: one step per dispatch; blocked: full with substepsPerDispatch = %u, 0 = automatic)\n",
+                substeps);
+    std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "grid", "steps", "bare", "WaveSim",
+                "full", "blocked", "CPU", "Wave/bare", "full/bare", "blk/bare", "ms/step", "growth", "ns/cell", "B/cell");
+    std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "", "", "Mcell/s", "Mcell/s",
+                "Mcell/s", "Mcell/s", "Mcell/s", "", "", "", "WaveSim", "vs 128^2", "WaveSim", "WaveSim");
     for (const WaveRow& row : rows) {
       const double growth = row.waveMsPerStep / rows[0].waveMsPerStep;
       const double cellRatio = double(row.size) * row.size / (double(rows[0].size) * rows[0].size);
-      std::printf("%6u %6u | %9.1f %9.1f %9.1f %9.1f | %8.2f %8.2f | %9.4f %4.0fx/%-4.0f | %9.2f | %8.2f\n", row.size,
-                  row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep) * 1e-6, row.cellsPerSecond(row.waveMsPerStep) * 1e-6,
-                  row.cellsPerSecond(row.waveFullMsPerStep) * 1e-6, row.cellsPerSecond(row.cpuMsPerStep) * 1e-6, row.ratio,
-                  row.fullRatio, row.waveMsPerStep, growth, cellRatio, row.waveMsPerStep * 1e6 / (double(row.size) * row.size),
+      std::printf("%6u %6u | %9.1f %9.1f %9.1f %9.1f %9.1f | %8.2f %8.2f %8.2f | %9.4f %4.0fx/%-4.0f | %9.2f | %8.2f\n",
+                  row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep) * 1e-6,
+                  row.cellsPerSecond(row.waveMsPerStep) * 1e-6, row.cellsPerSecond(row.waveFullMsPerStep) * 1e-6,
+                  row.cellsPerSecond(row.blockedMsPerStep) * 1e-6, row.cellsPerSecond(row.cpuMsPerStep) * 1e-6, row.ratio,
+                  row.fullRatio, row.blockedRatio, row.waveMsPerStep, growth, cellRatio, row.waveMsPerStep * 1e6 / (double(row.size) * row.size),
                   double(row.waveBytes) / (double(row.size) * row.size));
     }
     std::printf("  (growth: time per step relative to 128^2 / cell count relative to 128^2)\n");
     std::printf("\nseed configuration in a 1280 x 720 pond frame, median of %u frames: simulation %.3f ms + publish %.3f ms "
                 "= %.3f ms of %.2f ms (%.2f%%)  [target <= 0.5 ms, < 5%%]\n",
                 timedFrames, frameSim, framePublish, frameWater, frameTotal, 100.0 * frameShare);
+    if (!waveOnly) {
     std::printf("ToksvigMipGenerator 2048 x 2048 RGBA8, %u levels: GPU %.2f ms, CPU reference %.1f ms  [target <= 20 ms]; "
                 "create %.1f ms, holds %llu bytes\n",
                 toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
@@ -728,6 +758,7 @@ int main(int argc, char** argv) {
       std::printf("  %-10s (block side %2u): chain %.2f ms, pipeline compilation %.1f ms\n",
                   v.path == glint::MipPath::singlePass ? "singlePass" : "perLevel", v.blockSide, v.gpuMs, v.pipelineMs);
     std::printf("SpecularLutBaker 3 exponents x 128 x 128: GPU %.3f ms, CPU reference %.2f ms  [target <= 5 ms]\n", lutGpuMs, lutCpuMs);
+    }
     std::printf("start-up (Context + one of each object): %.2f ms  [target <= 50 ms]\n", startup.totalMs());
 
     if (!jsonPath.empty()) {
@@ -742,10 +773,12 @@ int main(int argc, char** argv) {
         std::fprintf(file,
                      "    {\"size\": %u, \"steps\": %u, \"bare_cells_per_s\": %.6g, \"wavesim_cells_per_s\": %.6g, "
                      "\"wavesim_full_cells_per_s\": %.6g, \"cpu_reference_cells_per_s\": %.6g, \"wavesim_over_bare\": %.4f, "
-                     "\"wavesim_full_over_bare\": %.4f, \"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
+                     "\"wavesim_full_over_bare\": %.4f, \"wavesim_blocked_cells_per_s\": %.6g, \"wavesim_blocked_over_bare\": %.4f, "
+                     "\"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
                      "\"wavesim_bytes_per_cell\": %.4f}%s\n",
                      row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep), row.cellsPerSecond(row.waveMsPerStep),
                      row.cellsPerSecond(row.waveFullMsPerStep), row.cellsPerSecond(row.cpuMsPerStep), row.ratio, row.fullRatio,
+                     row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio,
                      row.waveMsPerStep, (unsigned long long)row.waveBytes,
                      double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
       }

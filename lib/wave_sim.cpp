@@ -4,6 +4,7 @@
 #include <glint_shaders/wave_disturb_blend_rgba16f_comp.spv.h>
 #include <glint_shaders/wave_disturb_comp.spv.h>
 #include <glint_shaders/wave_publish_comp.spv.h>
+#include <glint_shaders/wave_step_blocked_comp.spv.h>
 #include <glint_shaders/wave_step_comp.spv.h>
 
 #include <algorithm>
@@ -21,8 +22,8 @@
 
 namespace glint {
 
-static_assert(sizeof(gpu::WaveStepConstants) == 24);
-static_assert(sizeof(gpu::WaveDisturbConstants) == 32);
+static_assert(sizeof(gpu::WaveStepConstants) == 32);
+static_assert(sizeof(gpu::WaveDisturbConstants) == 44);
 static_assert(sizeof(gpu::WaveFootprintData) == 32);
 static_assert(uint32_t(WaveBoundary::reflective) == gpu::kWaveBoundaryReflective &&
               uint32_t(WaveBoundary::fixed) == gpu::kWaveBoundaryFixed &&
@@ -41,7 +42,7 @@ struct WaveSpecialization {
   int32_t height = 0;
   uint32_t edgeXMin = 0, edgeXMax = 0, edgeYMin = 0, edgeYMax = 0;
   int32_t spongeWidth = 1;
-  VkBool32 obstacles = VK_FALSE;
+  VkBool32 cellFactors = VK_FALSE;
   VkBool32 countNonFinite = VK_TRUE;
 };
 constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
@@ -54,7 +55,7 @@ constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
     {gpu::kWaveSpecEdgeYMin, offsetof(WaveSpecialization, edgeYMin), 4},
     {gpu::kWaveSpecEdgeYMax, offsetof(WaveSpecialization, edgeYMax), 4},
     {gpu::kWaveSpecSpongeWidth, offsetof(WaveSpecialization, spongeWidth), 4},
-    {gpu::kWaveSpecObstacles, offsetof(WaveSpecialization, obstacles), 4},
+    {gpu::kWaveSpecCellFactors, offsetof(WaveSpecialization, cellFactors), 4},
     {gpu::kWaveSpecCountNonFinite, offsetof(WaveSpecialization, countNonFinite), 4},
 };
 
@@ -89,7 +90,11 @@ struct Derived {
   float courantSquared = 0;
   float dampingPerStep = 1;
   double stepRate = 60;
+  uint32_t substeps = 1;  // at most this many steps per dispatch; 1: the one-step path
 };
+
+// What the blocked step keeps in shared memory: h, h_prev and the cell factors of a tile and its halo.
+constexpr uint32_t kBlockSharedBytes = 3 * gpu::kWaveBlockSide * gpu::kWaveBlockSide * sizeof(float);
 
 Status checkEdges(const WaveSimDesc& desc) {
   const WaveEdges& e = desc.edges;
@@ -161,9 +166,21 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
                    ": must be SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or GENERAL");
   if (desc.publishedState.stages == VK_PIPELINE_STAGE_2_NONE)
     return invalid("WaveSimDesc.publishedState.stages = 0: name the stages that read the surface");
+  if (desc.substepsPerDispatch > gpu::kWaveMaxSubsteps)
+    return invalid("WaveSimDesc.substepsPerDispatch = " + std::to_string(desc.substepsPerDispatch) +
+                   ": must be from 0 (automatic) to " + std::to_string(gpu::kWaveMaxSubsteps));
   if (Status status = checkEdges(desc); !status) return status;
+  const uint32_t sharedLimit = context.properties.limits.maxComputeSharedMemorySize;
+  if (desc.substepsPerDispatch > 1 && sharedLimit < kBlockSharedBytes)
+    return Status::error(ErrorCode::missingFeature,
+                         "WaveSimDesc.substepsPerDispatch = " + std::to_string(desc.substepsPerDispatch) +
+                             ": the blocked step needs " + std::to_string(kBlockSharedBytes) +
+                             " bytes of shared memory and this device has " + std::to_string(sharedLimit) +
+                             " (use 0 or 1)");
 
   Derived derived;
+  derived.substeps = desc.substepsPerDispatch;
+  if (derived.substeps == 0) derived.substeps = sharedLimit >= kBlockSharedBytes ? gpu::kWaveMaxSubsteps : 1;
   derived.stepRate = desc.stepRate;
   if (desc.courantSquared != 0.0f) {
     if (!(isFiniteNumber(desc.courantSquared) && desc.courantSquared > 0.0f))
@@ -261,7 +278,9 @@ bool samePose(const WaveBody& a, const WaveBody& b) {
 }
 
 gpu::WaveFootprintData toGpu(const reference::WaveFootprint& f) {
-  return {f.x, f.y, f.cosHeading, f.sinHeading, f.inverseRadiusX, f.inverseRadiusY, f.scale, 0.0f};
+  // The last field bounds the footprint for the blocked step (a cell of margin beyond the box).
+  return {f.x, f.y, f.cosHeading, f.sinHeading, f.inverseRadiusX, f.inverseRadiusY, f.scale,
+          std::max(f.extentX, f.extentY) + 1.0f};
 }
 
 }  // namespace
@@ -273,8 +292,13 @@ struct WaveSim::State {
   float mur = 0, murDiagonal = 0;
   uint32_t footprintCapacity = 0;  // per frame slot
 
-  detail::GpuImage heights[2];
+  // Two pairs of height images: the one-step path ping-pongs within a pair ([current] holds h and
+  // [current ^ 1] h_prev); a blocked dispatch reads one pair and writes the other. heights[2..3] exist
+  // only when blocking is on.
+  detail::GpuImage heights[4];
+  uint32_t heightCount = 2;
   detail::GpuImage mask;
+  detail::GpuImage cellFactors;      // R32F: sigma per cell, kWaveObstacleFactor in obstacle cells
   detail::GpuImage surfaceImage;
   detail::GpuImage blend;
   VkSampler sampler = VK_NULL_HANDLE;
@@ -284,16 +308,22 @@ struct WaveSim::State {
   detail::GpuBuffer stateUpload;     // host visible, allocated by the first setState: 2 * cells floats per slot
   detail::GpuBuffer maskUpload;      // host visible, allocated by the first setObstacles: cells bytes per slot
 
-  // [obstacles][counting]: the first step of a record counts non-finite cells, the others do not.
+  // The one-step path (derived.substeps == 1), [cell factors][counting]: the first step of a record
+  // counts non-finite cells, the others do not; only the variants the description can use are made.
   detail::ComputePipeline step[2][2];
+  detail::ComputePipeline blocked;   // derived.substeps > 1
   detail::ComputePipeline disturb, publish;
   VkDescriptorPool stepPool = VK_NULL_HANDLE, disturbPool = VK_NULL_HANDLE, publishPool = VK_NULL_HANDLE;
-  VkDescriptorSet stepSets[2]{};     // [i]: h = heights[i], h_prev = heights[1 - i]
-  VkDescriptorSet publishSets[2]{};
-  VkDescriptorSet disturbSet = VK_NULL_HANDLE;
+  VkDescriptorSet stepSets[4]{};     // [i]: h = heights[i], h_prev = heights[i ^ 1] (one-step or blocked)
+  VkDescriptorSet publishSets[4]{};
+  VkDescriptorSet disturbSets[2]{};  // [pair]
+  const detail::ComputePipeline& stepLayoutSource() const {
+    if (blocked.pipeline != VK_NULL_HANDLE) return blocked;
+    return step[0][0].pipeline != VK_NULL_HANDLE ? step[0][0] : step[1][0];
+  }
 
   WaveSurface surface;
-  uint32_t current = 0;              // heights[current] holds h
+  uint32_t current = 0;              // heights[current] holds h, heights[current ^ 1] h_prev
   uint64_t frame = 0;
   uint64_t steps = 0;
   double accumulator = 0;
@@ -319,6 +349,14 @@ struct WaveSim::State {
   bool maskPending = false;
   bool obstaclesActive = false;
   bool maskChanged = false;  // the next record zeroes obstacle cells over the whole grid
+  bool factorsDirty = true;  // the cell factor image needs baking (at the first record and after a mask change)
+
+  bool anySponge() const {
+    const WaveEdges& e = desc.edges;
+    return e.xMin == WaveBoundary::sponge || e.xMax == WaveBoundary::sponge || e.yMin == WaveBoundary::sponge ||
+           e.yMax == WaveBoundary::sponge;
+  }
+  bool useFactors() const { return obstaclesActive || anySponge(); }
 
   size_t cells() const { return size_t(desc.width) * desc.height; }
 
@@ -327,10 +365,11 @@ struct WaveSim::State {
     const detail::ContextState& c = *context;
     for (VkDescriptorPool pool : {stepPool, disturbPool, publishPool})
       if (pool != VK_NULL_HANDLE) c.vk.vkDestroyDescriptorPool(c.device, pool, c.allocator);
-    for (detail::ComputePipeline* p : {&step[0][0], &step[0][1], &step[1][0], &step[1][1], &disturb, &publish})
+    for (detail::ComputePipeline* p : {&step[0][0], &step[0][1], &step[1][0], &step[1][1], &blocked, &disturb, &publish})
       detail::destroy(c, *p);
     if (sampler != VK_NULL_HANDLE) c.vk.vkDestroySampler(c.device, sampler, c.allocator);
-    for (detail::GpuImage* image : {&heights[0], &heights[1], &mask, &surfaceImage, &blend}) detail::destroy(c, *image);
+    for (detail::GpuImage* image : {&heights[0], &heights[1], &heights[2], &heights[3], &mask, &cellFactors, &surfaceImage, &blend})
+      detail::destroy(c, *image);
     for (detail::GpuBuffer* buffer : {&counter, &counterReadback, &footprints, &stateUpload, &maskUpload})
       detail::destroy(c, *buffer);
   }
@@ -339,16 +378,23 @@ struct WaveSim::State {
   Status createPipelines();
   void initialize(VkCommandBuffer cmd);
   bool upload(VkCommandBuffer cmd, uint32_t slot);
-  bool disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateUploaded);
-  void runSteps(VkCommandBuffer cmd, uint32_t count);
+  // Footprints queued for this record, written into the frame slot's ring by disturbances().
+  struct Landing {
+    uint32_t firstFootprint = 0, footprintCount = 0;
+    bool dispatched = false;  // the disturbance pass ran (else the footprints, if any, are still to land)
+  };
+  Landing disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateUploaded, bool mayDefer);
+  void runSteps(VkCommandBuffer cmd, uint32_t count, const Landing& landing, bool publishToo);
   void publishSurface(VkCommandBuffer cmd);
+  ImageState surfaceBefore() const { return frame == 0 ? ImageState{} : desc.publishedState; }
   void recordFrame(VkCommandBuffer cmd, uint32_t count, const WaveTimestamps* timestamps);
 };
 
 Status WaveSim::State::createResources() {
   const detail::ContextState& c = *context;
   const uint32_t w = desc.width, h = desc.height;
-  for (int i = 0; i < 2; ++i) {
+  heightCount = derived.substeps > 1 ? 4 : 2;
+  for (uint32_t i = 0; i < heightCount; ++i) {
     detail::ImageDesc image;
     image.format = VK_FORMAT_R32_SFLOAT;
     image.width = w;
@@ -369,6 +415,17 @@ Status WaveSim::State::createResources() {
     Result<detail::GpuImage> created = detail::createImage(c, image);
     if (!created) return created.status();
     mask = created.value();
+  }
+  {
+    detail::ImageDesc image;
+    image.format = VK_FORMAT_R32_SFLOAT;
+    image.width = w;
+    image.height = h;
+    image.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+    image.name = "WaveSim cell factors";
+    Result<detail::GpuImage> created = detail::createImage(c, image);
+    if (!created) return created.status();
+    cellFactors = created.value();
   }
   {
     detail::ImageDesc image;
@@ -469,30 +526,54 @@ Status WaveSim::State::createPipelines() {
       detail::computeBinding(1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
       detail::computeBinding(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
       detail::computeBinding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)};
-  for (uint32_t obstacles = 0; obstacles < 2; ++obstacles) {
-    for (uint32_t counting = 0; counting < 2; ++counting) {
-      WaveSpecialization variant = specialization;
-      variant.obstacles = obstacles != 0 ? VK_TRUE : VK_FALSE;
-      variant.countNonFinite = counting != 0 ? VK_TRUE : VK_FALSE;
-      if (Status s = build("WaveSim step", spirv::wave_step_comp, stepBindings, sizeof(gpu::WaveStepConstants), variant,
-                           step[obstacles][counting]);
-          !s)
-        return s;
+  const VkDescriptorSetLayoutBinding blockedBindings[] = {
+      detail::computeBinding(0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER),
+      detail::computeBinding(4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(5, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(6, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
+      detail::computeBinding(7, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER)};
+  const bool blocking = derived.substeps > 1;
+  std::span<const VkDescriptorSetLayoutBinding> stepSpan = stepBindings;
+  if (blocking) {
+    // One pipeline serves every variant: the substep count and the options are push constants (uniform
+    // branches), so create() compiles one shader instead of four.
+    stepSpan = blockedBindings;
+    if (Status s = build("WaveSim blocked step", spirv::wave_step_blocked_comp, blockedBindings,
+                         sizeof(gpu::WaveStepConstants), specialization, blocked);
+        !s)
+      return s;
+  } else {
+    // Without a sponge the factor variants serve only obstacles; with one, only they are needed.
+    for (uint32_t factors = anySponge() ? 1 : 0; factors < 2; ++factors) {
+      for (uint32_t counting = 0; counting < 2; ++counting) {
+        WaveSpecialization variant = specialization;
+        variant.cellFactors = factors != 0 ? VK_TRUE : VK_FALSE;
+        variant.countNonFinite = counting != 0 ? VK_TRUE : VK_FALSE;
+        if (Status s = build("WaveSim step", spirv::wave_step_comp, stepBindings, sizeof(gpu::WaveStepConstants),
+                             variant, step[factors][counting]);
+            !s)
+          return s;
+      }
     }
   }
 
   const bool withBlend = desc.blendFormat != VK_FORMAT_UNDEFINED;
-  const VkDescriptorSetLayoutBinding disturbBindings[] = {
+  // Bindings without gaps and in increasing order (the blend image last): heap corruption on lavapipe
+  // 22.3 otherwise.
+  std::vector<VkDescriptorSetLayoutBinding> disturbBindings = {
       detail::computeBinding(0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
       detail::computeBinding(1, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
       detail::computeBinding(2, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE),
       detail::computeBinding(3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER),
       detail::computeBinding(4, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)};
-  const std::span<const VkDescriptorSetLayoutBinding> disturbSpan(disturbBindings, withBlend ? 5 : 4);
+  if (withBlend) disturbBindings.push_back(detail::computeBinding(5, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE));
   std::span<const uint32_t> disturbSpirv = spirv::wave_disturb_comp;
   if (desc.blendFormat == VK_FORMAT_R16_SFLOAT) disturbSpirv = spirv::wave_disturb_blend_r16f_comp;
   if (desc.blendFormat == VK_FORMAT_R16G16B16A16_SFLOAT) disturbSpirv = spirv::wave_disturb_blend_rgba16f_comp;
-  if (Status s = build("WaveSim disturbances", disturbSpirv, disturbSpan, sizeof(gpu::WaveDisturbConstants),
+  if (Status s = build("WaveSim disturbances", disturbSpirv, disturbBindings, sizeof(gpu::WaveDisturbConstants),
                        specialization, disturb);
       !s)
     return s;
@@ -504,47 +585,59 @@ Status WaveSim::State::createPipelines() {
   if (Status s = build("WaveSim publish", spirv::wave_publish_comp, publishBindings, 0, specialization, publish); !s)
     return s;
 
-  // Descriptor sets for both ping-pong directions, written once here and never again.
-  Result<VkDescriptorPool> pool = detail::createDescriptorPool(c, stepBindings, 2, "WaveSim step");
+  // Descriptor sets for every (h, h_prev) placement, written once here and never again.
+  Result<VkDescriptorPool> pool = detail::createDescriptorPool(c, stepSpan, heightCount, "WaveSim step");
   if (!pool) return pool.status();
   stepPool = pool.value();
-  pool = detail::createDescriptorPool(c, publishBindings, 2, "WaveSim publish");
+  pool = detail::createDescriptorPool(c, publishBindings, heightCount, "WaveSim publish");
   if (!pool) return pool.status();
   publishPool = pool.value();
-  pool = detail::createDescriptorPool(c, disturbSpan, 1, "WaveSim disturbances");
+  pool = detail::createDescriptorPool(c, disturbBindings, heightCount / 2, "WaveSim disturbances");
   if (!pool) return pool.status();
   disturbPool = pool.value();
 
-  for (uint32_t i = 0; i < 2; ++i) {
-    // All four step variants have identically defined set layouts, so these sets serve each of them.
-    Result<VkDescriptorSet> set = detail::allocateDescriptorSet(c, stepPool, step[0][0].setLayout, "WaveSim step");
+  for (uint32_t i = 0; i < heightCount; ++i) {
+    // All step variants have identically defined set layouts, so these sets serve each of them.
+    Result<VkDescriptorSet> set =
+        detail::allocateDescriptorSet(c, stepPool, stepLayoutSource().setLayout, "WaveSim step");
     if (!set) return set.status();
     stepSets[i] = set.value();
-    detail::DescriptorWriter(stepSets[i])
-        .storageImage(0, heights[i].view)
-        .storageImage(1, heights[1 - i].view)
-        .storageImage(2, mask.view)
-        .storageBuffer(3, counter.buffer)
-        .update(c);
+    detail::DescriptorWriter writer(stepSets[i]);
+    writer.storageImage(0, heights[i].view)
+        .storageImage(1, heights[i ^ 1].view)
+        .storageImage(2, cellFactors.view)
+        .storageBuffer(3, counter.buffer);
+    if (blocking) {
+      const uint32_t out = (i & 2) ^ 2;  // the other pair
+      writer.storageImage(4, heights[out].view)
+          .storageImage(5, heights[out ^ 1].view)
+          .storageImage(6, surfaceImage.view)
+          .storageBuffer(7, footprints.buffer);
+    }
+    writer.update(c);
     set = detail::allocateDescriptorSet(c, publishPool, publish.setLayout, "WaveSim publish");
     if (!set) return set.status();
     publishSets[i] = set.value();
     detail::DescriptorWriter(publishSets[i])
         .storageImage(0, heights[i].view)
-        .storageImage(1, heights[1 - i].view)
+        .storageImage(1, heights[i ^ 1].view)
         .storageImage(2, surfaceImage.view)
         .update(c);
   }
-  Result<VkDescriptorSet> set = detail::allocateDescriptorSet(c, disturbPool, disturb.setLayout, "WaveSim disturbances");
-  if (!set) return set.status();
-  disturbSet = set.value();
-  detail::DescriptorWriter writer(disturbSet);
-  writer.storageImage(0, heights[0].view)
-      .storageImage(1, heights[1].view)
-      .storageImage(2, mask.view)
-      .storageBuffer(3, footprints.buffer);
-  if (withBlend) writer.storageImage(4, blend.view);
-  writer.update(c);
+  for (uint32_t pair = 0; pair < heightCount / 2; ++pair) {
+    Result<VkDescriptorSet> set =
+        detail::allocateDescriptorSet(c, disturbPool, disturb.setLayout, "WaveSim disturbances");
+    if (!set) return set.status();
+    disturbSets[pair] = set.value();
+    detail::DescriptorWriter writer(disturbSets[pair]);
+    writer.storageImage(0, heights[2 * pair].view)
+        .storageImage(1, heights[2 * pair + 1].view)
+        .storageImage(2, mask.view)
+        .storageBuffer(3, footprints.buffer)
+        .storageImage(4, cellFactors.view);
+    if (withBlend) writer.storageImage(5, blend.view);
+    writer.update(c);
+  }
   return {};
 }
 
@@ -576,7 +669,10 @@ WaveSim::~WaveSim() = default;
 void WaveSim::State::initialize(VkCommandBuffer cmd) {
   const detail::VulkanFunctions& vk = context->vk;
   std::vector<VkImageMemoryBarrier2> barriers;
-  std::vector<VkImage> images = {heights[0].image, heights[1].image};
+  std::vector<VkImage> images;
+  for (uint32_t i = 0; i < heightCount; ++i) images.push_back(heights[i].image);
+  // The factors are baked before any step reads them; cleared only so that they have a defined layout.
+  images.push_back(cellFactors.image);
   if (!maskInitialized) images.push_back(mask.image);
   if (blend.image != VK_NULL_HANDLE) images.push_back(blend.image);
   for (VkImage image : images) barriers.push_back(detail::imageBarrier(image, ImageState{}, kClearTarget));
@@ -608,7 +704,7 @@ bool WaveSim::State::upload(VkCommandBuffer cmd, uint32_t slot) {
   if (!statePending && !maskPending) return false;
   const detail::VulkanFunctions& vk = context->vk;
   std::vector<VkImage> targets;
-  if (statePending) targets = {heights[0].image, heights[1].image};
+  if (statePending) targets = {heights[current].image, heights[current ^ 1].image};
   if (maskPending) targets.push_back(mask.image);
   std::vector<VkImageMemoryBarrier2> barriers;
   for (VkImage image : targets) barriers.push_back(detail::imageBarrier(image, kAfterPasses, kCopyTarget));
@@ -625,7 +721,7 @@ bool WaveSim::State::upload(VkCommandBuffer cmd, uint32_t slot) {
     copy.bufferOffset = offset;
     vk.vkCmdCopyBufferToImage(cmd, stateUpload.buffer, heights[current].image, kCopyTarget.layout, 1, &copy);
     copy.bufferOffset = offset + slotBytes / 2;
-    vk.vkCmdCopyBufferToImage(cmd, stateUpload.buffer, heights[1 - current].image, kCopyTarget.layout, 1, &copy);
+    vk.vkCmdCopyBufferToImage(cmd, stateUpload.buffer, heights[current ^ 1].image, kCopyTarget.layout, 1, &copy);
     statePending = false;
   }
   if (maskPending) {
@@ -641,8 +737,11 @@ bool WaveSim::State::upload(VkCommandBuffer cmd, uint32_t slot) {
   return stateReplaced;
 }
 
-// Lands drops, moved bodies, the blend image and new obstacles. Returns whether it dispatched.
-bool WaveSim::State::disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateReplaced) {
+// Lands drops, moved bodies, the blend image and new obstacles, and bakes the cell factors when they
+// are out of date. With mayDefer (a blocked step follows in this record), footprints alone are left to
+// that step, which adds them as it loads its tiles: one dispatch fewer.
+WaveSim::State::Landing WaveSim::State::disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateReplaced,
+                                                     bool mayDefer) {
   const detail::VulkanFunctions& vk = context->vk;
   const uint32_t w = desc.width, h = desc.height;
   // Footprints in the reference's order: drops, then each moved body's old and new pose.
@@ -671,26 +770,37 @@ bool WaveSim::State::disturbances(VkCommandBuffer cmd, uint32_t slot, bool state
     body.hasPending = false;
   }
 
+  Landing landing;
+  landing.firstFootprint = footprintCapacity * slot;
+  landing.footprintCount = rect.empty() ? 0 : count;
   const bool withBlend = blend.image != VK_NULL_HANDLE;
   const bool zeroObstacles = obstaclesActive && (maskChanged || stateReplaced);
   maskChanged = false;
-  if (withBlend || zeroObstacles) rect = {0, 0, int32_t(w), int32_t(h)};
-  if (rect.empty()) return false;
+  // Nothing reads the factors while there is neither a sponge nor an obstacle; a new mask dirties them.
+  const bool bake = factorsDirty && useFactors();
+  factorsDirty = false;
+  const bool wholeGrid = withBlend || zeroObstacles || bake;
+  if (wholeGrid) rect = {0, 0, int32_t(w), int32_t(h)};
+  if (rect.empty()) return landing;
+  if (mayDefer && !wholeGrid) return landing;
 
   if (withBlend) {
     const VkImageMemoryBarrier2 toCompute = detail::imageBarrier(blend.image, blendState, kComputeStorage);
     detail::pipelineBarrier(vk, cmd, std::span(&toCompute, 1));
   }
-  detail::bindCompute(*context, cmd, disturb, disturbSet);
+  detail::bindCompute(*context, cmd, disturb, disturbSets[current >> 1]);
   gpu::WaveDisturbConstants constants{};
   constants.originX = rect.x0;
   constants.originY = rect.y0;
   constants.sizeX = uint32_t(rect.x1 - rect.x0);
   constants.sizeY = uint32_t(rect.y1 - rect.y0);
-  constants.firstFootprint = footprintCapacity * slot;
-  constants.footprintCount = count;
+  constants.firstFootprint = landing.firstFootprint;
+  constants.footprintCount = landing.footprintCount;
   constants.blend = withBlend ? 1u : 0u;
   constants.obstacles = obstaclesActive ? 1u : 0u;
+  constants.bakeFactors = bake ? 1u : 0u;
+  constants.spongeStrength = desc.spongeStrength;
+  constants.spongeInverseWidth = 1.0f / float(std::max(desc.spongeWidth, 1u));
   detail::pushConstants(*context, cmd, disturb, constants);
   vk.vkCmdDispatch(cmd, detail::divideRoundingUp(constants.sizeX, gpu::kWaveGroupSize),
                    detail::divideRoundingUp(constants.sizeY, gpu::kWaveGroupSize), 1);
@@ -699,10 +809,12 @@ bool WaveSim::State::disturbances(VkCommandBuffer cmd, uint32_t slot, bool state
     detail::pipelineBarrier(vk, cmd, std::span(&toEngine, 1));
     blendState = kBlendHandOut;
   }
-  return true;
+  landing.dispatched = true;
+  landing.footprintCount = 0;  // landed
+  return landing;
 }
 
-void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count) {
+void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing& landing, bool publishToo) {
   if (count == 0) return;
   const detail::VulkanFunctions& vk = context->vk;
   gpu::WaveStepConstants constants{};
@@ -710,23 +822,64 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count) {
   constants.dampingPerStep = derived.dampingPerStep;
   constants.murCoefficient = mur;
   constants.murDiagonalCoefficient = murDiagonal;
-  constants.spongeStrength = desc.spongeStrength;
-  constants.spongeInverseWidth = 1.0f / float(std::max(desc.spongeWidth, 1u));
+  const uint32_t factors = useFactors() ? 1 : 0;
+
+  if (derived.substeps > 1) {
+    const ImageState write{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
+                           VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
+    const uint32_t groupsX = detail::divideRoundingUp(desc.width, gpu::kWaveBlockTile);
+    const uint32_t groupsY = detail::divideRoundingUp(desc.height, gpu::kWaveBlockTile);
+    vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, blocked.pipeline);
+    // The steps in as few dispatches as the substep limit allows, spread evenly (7 at a limit of 4:
+    // 4 + 3), since each dispatch pays for its halo.
+    uint32_t dispatches = detail::divideRoundingUp(count, derived.substeps);
+    uint32_t remaining = count;
+    // Every blocked dispatch binds the surface for writing (only the last one writes it), so it is in
+    // GENERAL throughout, its earlier readers done.
+    const VkImageMemoryBarrier2 toWrite = detail::imageBarrier(surfaceImage.image, surfaceBefore(), write);
+    detail::pipelineBarrier(vk, cmd, std::span(&toWrite, 1));
+    for (uint32_t d = 0; d < dispatches; ++d) {
+      const uint32_t n = detail::divideRoundingUp(remaining, dispatches - d);
+      const bool firstDispatch = d == 0, lastDispatch = d + 1 == dispatches;
+      const bool publishNow = lastDispatch && publishToo;
+      // Each dispatch reads what the previous one wrote and writes what it read.
+      if (!firstDispatch) detail::computeToComputeBarrier(vk, cmd);
+      constants.substeps = n;
+      constants.flags = (firstDispatch ? gpu::kWaveBlockFlagCount : 0u) | (factors ? gpu::kWaveBlockFlagFactors : 0u) |
+                        (publishNow ? gpu::kWaveBlockFlagPublish : 0u);
+      constants.firstFootprint = landing.firstFootprint;
+      constants.footprintCount = 0;
+      if (firstDispatch && landing.footprintCount > 0) {
+        constants.flags |= gpu::kWaveBlockFlagFootprints;
+        constants.footprintCount = landing.footprintCount;
+      }
+      detail::pushConstants(*context, cmd, blocked, constants);
+      vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, blocked.layout, 0, 1, &stepSets[current], 0,
+                                 nullptr);
+      vk.vkCmdDispatch(cmd, groupsX, groupsY, 1);
+      current = (current & 2) ^ 2;
+      remaining -= n;
+    }
+    const VkImageMemoryBarrier2 toReaders = detail::imageBarrier(surfaceImage.image, write, desc.publishedState);
+    detail::pipelineBarrier(vk, cmd, std::span(&toReaders, 1));
+    steps += count;
+    return;
+  }
+
   const uint32_t groupsX = detail::divideRoundingUp(desc.width, gpu::kWaveGroupSize);
   const uint32_t groupsY = detail::divideRoundingUp(desc.height, gpu::kWaveGroupSize);
-  const uint32_t obstacles = obstaclesActive ? 1 : 0;
   for (uint32_t i = 0; i < count; ++i) {
     // Each step reads what the previous one wrote and overwrites what it read.
     if (i > 0) detail::computeToComputeBarrier(vk, cmd);
     if (i < 2) {
-      const detail::ComputePipeline& pipeline = step[obstacles][i == 0 ? 1 : 0];
+      const detail::ComputePipeline& pipeline = step[factors][i == 0 ? 1 : 0];
       vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
       if (i == 0) detail::pushConstants(*context, cmd, pipeline, constants);
     }
-    vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, step[0][0].layout, 0, 1, &stepSets[current], 0,
-                               nullptr);
+    vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, stepLayoutSource().layout, 0, 1,
+                               &stepSets[current], 0, nullptr);
     vk.vkCmdDispatch(cmd, groupsX, groupsY, 1);
-    current = 1 - current;
+    current ^= 1;
   }
   steps += count;
 }
@@ -735,7 +888,7 @@ void WaveSim::State::publishSurface(VkCommandBuffer cmd) {
   const detail::VulkanFunctions& vk = context->vk;
   // The previous frame's readers (desc.publishedState) finish before this frame's write; the first
   // time there is nothing to keep.
-  const ImageState before = frame == 0 ? ImageState{} : desc.publishedState;
+  const ImageState before = surfaceBefore();
   const ImageState write{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                          VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
   const VkImageMemoryBarrier2 toWrite = detail::imageBarrier(surfaceImage.image, before, write);
@@ -777,11 +930,14 @@ void WaveSim::State::recordFrame(VkCommandBuffer cmd, uint32_t count, const Wave
     detail::pipelineBarrier(vk, cmd, {}, std::span(&previous, 1));
   }
   const bool stateReplaced = upload(cmd, slot);
-  const bool disturbed = disturbances(cmd, slot, stateReplaced);
-  if (disturbed && count > 0) detail::computeToComputeBarrier(vk, cmd);
-  runSteps(cmd, count);
+  // With blocking, footprints land in the first step dispatch and the last one publishes: a frame of
+  // steps is then as many dispatches as its steps need (one for the seed's two) and nothing else.
+  const bool blocking = derived.substeps > 1 && count > 0;
+  const Landing landing = disturbances(cmd, slot, stateReplaced, blocking);
+  if (landing.dispatched && count > 0) detail::computeToComputeBarrier(vk, cmd);
+  runSteps(cmd, count, landing, blocking);
   stamp(1);
-  if (first || disturbed || stateReplaced || count > 0) publishSurface(cmd);
+  if (!blocking && (first || landing.dispatched || stateReplaced || count > 0)) publishSurface(cmd);
   stamp(2);
 
   // The counter: the steps' atomics, then a copy into this frame's read-back slot for the host.
@@ -927,6 +1083,7 @@ Status WaveSim::setObstacles(std::span<const uint8_t> mask) {
   s.maskPending = true;
   s.obstaclesActive = std::any_of(mask.begin(), mask.end(), [](uint8_t v) { return v != 0; });
   s.maskChanged = true;
+  s.factorsDirty = true;
   return {};
 }
 
@@ -935,6 +1092,7 @@ void WaveSim::clearObstacles() {
   s.maskPending = false;
   s.obstaclesActive = false;
   s.maskChanged = false;
+  s.factorsDirty = true;
 }
 
 Status WaveSim::recordObstacleCopy(VkCommandBuffer cmd, const WaveObstacleImage& source) {
@@ -975,6 +1133,7 @@ Status WaveSim::recordObstacleCopy(VkCommandBuffer cmd, const WaveObstacleImage&
   s.maskPending = false;  // this copy is newer than any queued host mask
   s.obstaclesActive = true;
   s.maskChanged = true;
+  s.factorsDirty = true;
   return {};
 }
 
@@ -999,7 +1158,7 @@ WaveStateImages WaveSim::stateImages() const {
   const State& s = *state_;
   WaveStateImages images;
   images.current = s.heights[s.current].image;
-  images.previous = s.heights[1 - s.current].image;
+  images.previous = s.heights[s.current ^ 1].image;
   images.width = s.desc.width;
   images.height = s.desc.height;
   images.state = kComputeStorage;

@@ -42,7 +42,7 @@ GLINT_CONST uint kWaveSpecEdgeXMax = 5;
 GLINT_CONST uint kWaveSpecEdgeYMin = 6;
 GLINT_CONST uint kWaveSpecEdgeYMax = 7;
 GLINT_CONST uint kWaveSpecSpongeWidth = 8;
-GLINT_CONST uint kWaveSpecObstacles = 9;
+GLINT_CONST uint kWaveSpecCellFactors = 9;  // the step reads the cell factor image (sponge, obstacles)
 GLINT_CONST uint kWaveSpecCountNonFinite = 10;
 
 struct WaveStepConstants {
@@ -50,9 +50,24 @@ struct WaveStepConstants {
   float dampingPerStep;          // d
   float murCoefficient;          // (C - 1) / (C + 1), C = sqrt(k)
   float murDiagonalCoefficient;  // the same with C / sqrt(2), for corners between two absorbing edges
-  float spongeStrength;
-  float spongeInverseWidth;      // 1 / spongeWidth, multiplied rather than divided so CPU and GPU agree
+  // The blocked step (wave_step_blocked.comp) only:
+  uint substeps;                 // steps this dispatch advances, 1..kWaveMaxSubsteps
+  uint flags;                    // kWaveBlockFlag* bits
+  uint firstFootprint;           // footprints landed as the tile loads (kWaveBlockFlagFootprints)
+  uint footprintCount;
 };
+GLINT_CONST uint kWaveBlockFlagCount = 1;       // count non-finite heights as the tile loads
+GLINT_CONST uint kWaveBlockFlagFactors = 2;     // read the cell factor image
+GLINT_CONST uint kWaveBlockFlagPublish = 4;     // also write the published surface after the last substep
+GLINT_CONST uint kWaveBlockFlagFootprints = 8;  // add the queued footprints to h and h_prev first
+// Temporal blocking: each workgroup advances a kWaveBlockTile-square tile by up to kWaveMaxSubsteps
+// steps in shared memory, loading a halo of (substeps + 1 when publishing) cells around it.
+GLINT_CONST uint kWaveBlockTile = 32;
+GLINT_CONST uint kWaveMaxSubsteps = 4;
+GLINT_CONST uint kWaveBlockSide = kWaveBlockTile + 2 * (kWaveMaxSubsteps + 1);
+// The cell factor image holds, per cell, the sponge factor sigma (1 outside a band) or this value
+// (any negative) for an obstacle cell.
+GLINT_CONST float kWaveObstacleFactor = -1.0;
 
 struct WaveDisturbConstants {
   int originX;  // the dispatch covers [origin, origin + size) of the grid
@@ -63,6 +78,9 @@ struct WaveDisturbConstants {
   uint footprintCount;
   uint blend;           // 1: add the blend image's red channel and clear it
   uint obstacles;       // 1: zero obstacle cells (and add nothing there)
+  uint bakeFactors;     // 1: write the cell factor image (sponge factor, obstacle mark)
+  float spongeStrength;
+  float spongeInverseWidth;  // 1 / spongeWidth, multiplied rather than divided so CPU and GPU agree
 };
 
 // One footprint in the ring buffer (std430: eight floats, no padding surprises).

@@ -1,17 +1,22 @@
 // Private to glint's wave passes: the disturbance pass, included by wave_disturb*.comp. Defining
-// GLINT_WAVE_BLEND_FORMAT (r16f or rgba16f) adds the blend image at binding 4.
+// GLINT_WAVE_BLEND_FORMAT (r16f or rgba16f) adds the blend image at binding 5.
 //
 // Over a rectangle of the grid: adds every queued footprint (drops, moved bodies) and the blend
 // image's red channel to h and h_prev alike (a displacement that leaves the velocity as it was),
 // clears the blend image, and holds obstacle cells at 0. Each invocation reads and writes only its own
 // texel of each image. Mirrors glint::reference::WaveReference::applyDisturbances.
+// With pc.bakeFactors (the whole grid, after a new mask and at the first record) it also writes the
+// cell factor image the steps read: the sponge factor sigma of WaveReference::spongeFactor, computed
+// by the same operations, or kWaveObstacleFactor in an obstacle cell.
 
 layout(binding = 0, r32f) uniform image2D heightA;
 layout(binding = 1, r32f) uniform image2D heightB;
 layout(binding = 2, r8ui) uniform readonly uimage2D obstacles;
 layout(binding = 3, std430) readonly buffer Footprints { WaveFootprintData footprints[]; };
+layout(binding = 4, r32f) uniform writeonly image2D cellFactors;
+layout(constant_id = kWaveSpecSpongeWidth) const int kSpongeWidth = 1;
 #ifdef GLINT_WAVE_BLEND_FORMAT
-layout(binding = 4, GLINT_WAVE_BLEND_FORMAT) uniform image2D blend;
+layout(binding = 5, GLINT_WAVE_BLEND_FORMAT) uniform image2D blend;
 #endif
 layout(push_constant) uniform Block { WaveDisturbConstants pc; };
 
@@ -26,6 +31,21 @@ float footprintValue(WaveFootprintData f, vec2 centre) {
   return f.scale * (t * t);
 }
 
+void spongeBand(uint mode, int distance, inout float sigma) {
+  if (mode != kWaveBoundarySponge || distance >= kSpongeWidth) return;
+  float t = float(kSpongeWidth - distance) * pc.spongeInverseWidth;
+  sigma = min(sigma, 1.0 - pc.spongeStrength * (t * t));
+}
+
+float spongeFactor(ivec2 p) {
+  float sigma = 1.0;
+  spongeBand(kEdgeXMin, p.x, sigma);
+  spongeBand(kEdgeXMax, kWidth - 1 - p.x, sigma);
+  spongeBand(kEdgeYMin, p.y, sigma);
+  spongeBand(kEdgeYMax, kHeight - 1 - p.y, sigma);
+  return sigma;
+}
+
 void main() {
   ivec2 local = ivec2(gl_GlobalInvocationID.xy);
   if (local.x >= int(pc.sizeX) || local.y >= int(pc.sizeY)) return;
@@ -38,7 +58,9 @@ void main() {
     imageStore(blend, p, vec4(0.0));
   }
 #endif
-  if (pc.obstacles != 0u && imageLoad(obstacles, p).r != 0u) {
+  bool obstacle = pc.obstacles != 0u && imageLoad(obstacles, p).r != 0u;
+  if (pc.bakeFactors != 0u) imageStore(cellFactors, p, vec4(obstacle ? kWaveObstacleFactor : spongeFactor(p)));
+  if (obstacle) {
     imageStore(heightA, p, vec4(0.0));
     imageStore(heightB, p, vec4(0.0));
     return;

@@ -10,8 +10,9 @@
 // it), so the edge cell's own invocation returns at once and never touches heightPrev.
 // Mirrors glint::reference::WaveReference::step operation by operation.
 
-layout(constant_id = kWaveSpecSpongeWidth) const int kSpongeWidth = 1;
-layout(constant_id = kWaveSpecObstacles) const bool kObstacles = false;
+// The sponge factor and the obstacle mark come baked per cell in one image (see wave_disturb.glsl),
+// so a step pays one load for both instead of a mask load and the band distance math.
+layout(constant_id = kWaveSpecCellFactors) const bool kCellFactors = false;
 // Only the first step of a record counts non-finite heights: bad values enter h only between records
 // (disturbances, uploads, outside writes), and every step's output is finite, so the later steps of a
 // record would count nothing; skipping the test and its atomic there saves about a tenth of a step.
@@ -19,7 +20,7 @@ layout(constant_id = kWaveSpecCountNonFinite) const bool kCountNonFinite = true;
 
 layout(binding = 0, r32f) uniform readonly image2D heightNow;
 layout(binding = 1, r32f) uniform image2D heightPrev;
-layout(binding = 2, r8ui) uniform readonly uimage2D obstacles;
+layout(binding = 2, r32f) uniform readonly image2D cellFactors;
 layout(binding = 3, std430) buffer Guard { uint nonFiniteCells; } guard;
 layout(push_constant) uniform Block { WaveStepConstants pc; };
 
@@ -27,10 +28,7 @@ const bool kAbsXMin = kEdgeXMin == kWaveBoundaryAbsorbing;
 const bool kAbsXMax = kEdgeXMax == kWaveBoundaryAbsorbing;
 const bool kAbsYMin = kEdgeYMin == kWaveBoundaryAbsorbing;
 const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
-const bool kAnySponge = kEdgeXMin == kWaveBoundarySponge || kEdgeXMax == kWaveBoundarySponge ||
-                        kEdgeYMin == kWaveBoundarySponge || kEdgeYMax == kWaveBoundarySponge;
-
-bool isObstacle(ivec2 p) { return kObstacles && imageLoad(obstacles, p).r != 0u; }
+float cellFactor(ivec2 p) { return kCellFactors ? imageLoad(cellFactors, p).r : 1.0; }
 
 // The four neighbours with the edge rule applied by selects on specialization constants rather than
 // by branches, so every invocation runs the same few instructions: an edge clamps (reflective, and
@@ -40,24 +38,10 @@ int neighbourIndex(int i, int size, bool below, uint mode) {
   return mode == kWaveBoundaryPeriodic ? (i >= size ? 0 : i) : min(i, size - 1);
 }
 
-void spongeBand(uint mode, int distance, inout float sigma) {
-  if (mode != kWaveBoundarySponge || distance >= kSpongeWidth) return;
-  float t = float(kSpongeWidth - distance) * pc.spongeInverseWidth;
-  sigma = min(sigma, 1.0 - pc.spongeStrength * (t * t));
-}
-
-float spongeFactor(ivec2 p) {
-  float sigma = 1.0;
-  spongeBand(kEdgeXMin, p.x, sigma);
-  spongeBand(kEdgeXMax, kWidth - 1 - p.x, sigma);
-  spongeBand(kEdgeYMin, p.y, sigma);
-  spongeBand(kEdgeYMax, kHeight - 1 - p.y, sigma);
-  return sigma;
-}
-
 float updateCell(ivec2 p, float hc) {
   if (kCountNonFinite && !waveFinite(hc)) atomicAdd(guard.nonFiniteCells, 1u);
-  if (isObstacle(p)) return 0.0;
+  float factor = cellFactor(p);
+  if (factor < 0.0) return 0.0;  // an obstacle
   float hp = imageLoad(heightPrev, p).r;
   float left = imageLoad(heightNow, ivec2(neighbourIndex(p.x - 1, kWidth, true, kEdgeXMin), p.y)).r;
   float right = imageLoad(heightNow, ivec2(neighbourIndex(p.x + 1, kWidth, false, kEdgeXMax), p.y)).r;
@@ -71,7 +55,7 @@ float updateCell(ivec2 p, float hc) {
   float laplacian = sum - 4.0 * hc;
   float v = (hc - hp) + pc.courantSquared * laplacian;
   v *= pc.dampingPerStep;
-  if (kAnySponge) v *= spongeFactor(p);
+  if (kCellFactors) v *= factor;  // sigma, 1 outside a sponge band
   float hn = hc + v;
   return waveFinite(hn) ? hn : 0.0;
 }
@@ -80,7 +64,7 @@ void writeMurCell(ivec2 edge, float hIn, float inNew, float coefficient) {
   float hEdge = imageLoad(heightNow, edge).r;
   if (kCountNonFinite && !waveFinite(hEdge)) atomicAdd(guard.nonFiniteCells, 1u);
   float value = 0.0;
-  if (!isObstacle(edge)) {
+  if (!(cellFactor(edge) < 0.0)) {
     value = hIn + coefficient * (inNew - hEdge);
     if (!waveFinite(value)) value = 0.0;
   }

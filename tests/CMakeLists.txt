@@ -17,6 +17,7 @@ add_executable(glint-tests
   test_volk_host.cpp
   test_wave_oracles.cpp
   test_wave_sim.cpp
+  test_wave_blocking.cpp
   test_wave_sim_errors.cpp
   test_wave_surface.cpp
   wave_test_support.cpp

@@ -94,6 +94,17 @@ struct WaveSimDesc {
   // Per-frame host data (drops, bodies, uploads, the counter read-back) is ringed over this many
   // frames: 1..8.
   uint32_t framesInFlight = 2;
+
+  // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): up to 4 when the
+  // device has the 21 KB of compute shared memory it needs, else 1. 1: one dispatch per step (the
+  // original path; two height images). 2..4: a workgroup loads a 32 x 32 tile of h and h_prev with a
+  // halo into shared memory, advances it that many steps and writes it to a second pair of height
+  // images (two more R32F images). Every boundary mode, obstacles, damping and disturbances work
+  // either way, and the results are the same bit for bit: each cell is computed by the same
+  // operations in the same order. A record of n steps takes ceil(n / limit) dispatches, and with
+  // blocking the queued drops and bodies land in the first of them and the last one publishes the
+  // surface (a frame of steps is then just those dispatches).
+  uint32_t substepsPerDispatch = 0;
 };
 
 // The published surface: the same handles for the object's whole life. Its contents are defined once

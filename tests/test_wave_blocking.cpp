@@ -1,0 +1,151 @@
+// Temporal blocking (WaveSimDesc::substepsPerDispatch) against one step per dispatch: the blocked
+// shader computes every cell by the same operations in the same order, so the two paths must agree
+// bit for bit (tolerance 0) in h, h_prev, the published surface and the non-finite count, for every
+// boundary set-up, with obstacles, drops, a moving body and the blend image, over records whose step
+// counts are not multiples of the substep limit.
+#include <glint/wave_sim.h>
+
+#include <glm/gtc/packing.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+
+#include "gpu.h"
+#include "wave_test_support.h"
+
+using namespace glint;
+
+namespace {
+
+struct Setup {
+  const char* name;
+  WaveEdges edges;
+  bool everything = false;  // obstacles, drops and a body
+  bool blend = false;       // and the blend image (which lands them in the disturbance pass; without
+                            // it, the first blocked dispatch lands them)
+};
+
+std::vector<uint8_t> rocks(uint32_t w, uint32_t h, uint32_t variant) {
+  std::vector<uint8_t> mask(size_t(w) * h, 0);
+  for (uint32_t y = 0; y < h; ++y)
+    for (uint32_t x = 0; x < w; ++x) {
+      const bool rock = x >= 30 + variant && x < 36 && y >= 12 && y < 20;  // across the tile border at x = 32
+      const bool shore = x + y < 4 + variant;
+      const bool pillar = x == w - 2 && y == h / 2;
+      if (rock || shore || pillar) mask[size_t(y) * w + x] = 1;
+    }
+  return mask;
+}
+
+void writeBlend(const WaveSim& sim, uint32_t frame) {
+  const WaveBlendTarget target = sim.blendTarget();
+  std::vector<uint16_t> texels(size_t(target.width) * target.height, 0);
+  for (uint32_t y = 3; y < 30; ++y)
+    for (uint32_t x = 28; x < 40; ++x) texels[size_t(y) * target.width + x] = glm::packHalf1x16(0.02f * float(frame + x % 3));
+  // One infinite splash: the guard must count it and reset it the same way on both paths.
+  if (frame == 4) texels[size_t(20) * target.width + 33] = glm::packHalf1x16(std::numeric_limits<float>::infinity());
+  ImageRegion region;
+  region.image = target.image;
+  region.format = target.format;
+  region.width = target.width;
+  region.height = target.height;
+  region.state = target.state;
+  GLINT_REQUIRE_OK(test::device().writeImage(region, std::as_bytes(std::span(texels)), target.state));
+}
+
+void compare(const Setup& setup, uint32_t substeps) {
+  INFO("set-up: " << setup.name << ", substepsPerDispatch = " << substeps);
+  WaveSimDesc desc;
+  desc.width = 70;  // three tiles across, the last one partial
+  desc.height = 37;
+  desc.courantSquared = 0.45f;
+  desc.dampingPerSecond = 0.06f;
+  desc.edges = setup.edges;
+  desc.spongeWidth = 6;
+  desc.spongeStrength = 0.2f;
+  if (setup.blend) desc.blendFormat = VK_FORMAT_R16_SFLOAT;
+  WaveSimDesc oneStep = desc;
+  oneStep.substepsPerDispatch = 1;
+  desc.substepsPerDispatch = substeps;
+  Result<WaveSim> a = WaveSim::create(test::context(), oneStep);
+  GLINT_REQUIRE_OK(a);
+  Result<WaveSim> b = WaveSim::create(test::context(), desc);
+  GLINT_REQUIRE_OK(b);
+  WaveSim* sims[2] = {&a.value(), &b.value()};
+
+  const std::vector<float> h0 = test::randomField(desc.width, desc.height, 11, 1.0f);
+  const std::vector<float> hp0 = test::randomField(desc.width, desc.height, 12, 0.9f);
+  for (WaveSim* sim : sims) GLINT_REQUIRE_OK(sim->setState(h0, hp0));
+  const uint32_t stepsPerFrame[] = {7, 1, 2, 4, 5, 0, 3, 9, 2, 6};
+  uint32_t total = 0;
+  for (uint32_t frame = 0; frame < std::size(stepsPerFrame); ++frame) {
+    for (WaveSim* sim : sims) {
+      if (setup.everything) {
+        if (frame == 0 || frame == 6) GLINT_REQUIRE_OK(sim->setObstacles(rocks(desc.width, desc.height, frame == 6 ? 1 : 0)));
+        if (frame == 8) sim->clearObstacles();
+        if (frame == 1 || frame == 7) {
+          GLINT_REQUIRE_OK(sim->addDrop({31.5f, 18.2f, 5.0f, -0.3f}));  // across tiles
+          GLINT_REQUIRE_OK(sim->addDrop({0.5f, 36.0f, 3.0f, 0.2f}));    // at a corner
+        }
+        const float angle = 0.5f * float(frame);
+        GLINT_REQUIRE_OK(sim->setBody(0, {35.0f + 20.0f * std::cos(angle), 18.0f + 9.0f * std::sin(angle), angle, 5.0f,
+                                          2.0f, 0.2f}));
+        if (setup.blend && (frame == 2 || frame == 4)) writeBlend(*sim, frame);
+      }
+    }
+    GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) {
+      for (WaveSim* sim : sims) sim->recordSteps(cmd, stepsPerFrame[frame]);
+    }));
+    total += stepsPerFrame[frame];
+  }
+  for (WaveSim* sim : sims) REQUIRE(sim->stepsRecorded() == total);
+  const test::HeightField stateA = test::readState(*sims[0]);
+  const test::HeightField stateB = test::readState(*sims[1]);
+  const std::vector<glm::vec4> surfaceA = test::readSurface(*sims[0]);
+  const std::vector<glm::vec4> surfaceB = test::readSurface(*sims[1]);
+  std::printf("wave blocked (%u) vs one step per dispatch, %-22s after %u steps: max |diff| %.3g (h), %.3g (h_prev); "
+              "max |h| %.3g; non-finite %u / %u\n",
+              substeps, setup.name, total, test::maxAbsDifference(stateA.current, stateB.current),
+              test::maxAbsDifference(stateA.previous, stateB.previous), test::maxAbs(stateA.current),
+              sims[0]->nonFiniteCellsWhenIdle(), sims[1]->nonFiniteCellsWhenIdle());
+  REQUIRE(stateA.current.size() == stateB.current.size());
+  CHECK(std::memcmp(stateA.current.data(), stateB.current.data(), stateA.current.size() * sizeof(float)) == 0);
+  CHECK(std::memcmp(stateA.previous.data(), stateB.previous.data(), stateA.previous.size() * sizeof(float)) == 0);
+  size_t surfaceDifferences = 0;
+  for (size_t i = 0; i < surfaceA.size(); ++i)
+    if (surfaceA[i] != surfaceB[i]) ++surfaceDifferences;
+  CHECK(surfaceDifferences == 0);
+  CHECK(sims[0]->nonFiniteCellsWhenIdle() == sims[1]->nonFiniteCellsWhenIdle());
+  if (setup.blend) CHECK(sims[0]->nonFiniteCellsWhenIdle() == 1);  // the one infinite splash
+  CHECK(test::maxAbs(stateA.current) > 1e-3);  // still moving: dead water would match trivially
+}
+
+}  // namespace
+
+TEST_CASE("blocked steps equal one step per dispatch bit for bit, every boundary set-up", "[wave]") {
+  test::GpuTest gpu;
+  const Setup setups[] = {
+      {"reflective", WaveEdges::all(WaveBoundary::reflective)},
+      {"fixed", WaveEdges::all(WaveBoundary::fixed)},
+      {"periodic", WaveEdges::all(WaveBoundary::periodic)},
+      {"absorbing", WaveEdges::all(WaveBoundary::absorbing)},
+      {"sponge", WaveEdges::all(WaveBoundary::sponge)},
+      {"mixed", {WaveBoundary::absorbing, WaveBoundary::sponge, WaveBoundary::fixed, WaveBoundary::reflective}},
+      {"absorbing x, periodic y", {WaveBoundary::absorbing, WaveBoundary::absorbing, WaveBoundary::periodic, WaveBoundary::periodic}},
+  };
+  for (const Setup& setup : setups) compare(setup, 0);
+}
+
+TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles, drops, a body and blending", "[wave]") {
+  test::GpuTest gpu;
+  const Setup setups[] = {
+      {"everything, absorbing", WaveEdges::all(WaveBoundary::absorbing), true, true},
+      {"no blend, periodic", WaveEdges::all(WaveBoundary::periodic), true, false},
+      {"no blend, reflective", WaveEdges::all(WaveBoundary::reflective), true, false},
+      {"everything, mixed", {WaveBoundary::sponge, WaveBoundary::absorbing, WaveBoundary::reflective, WaveBoundary::fixed}, true, true},
+  };
+  for (const Setup& setup : setups)
+    for (uint32_t substeps : {0u, 2u, 3u}) compare(setup, substeps);
+}
