@@ -180,7 +180,10 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
 
   Derived derived;
   derived.substeps = desc.substepsPerDispatch;
-  if (derived.substeps == 0) derived.substeps = sharedLimit >= kBlockSharedBytes ? gpu::kWaveMaxSubsteps : 1;
+  // Automatic is one step per dispatch for now: on lavapipe (the one device measured) the blocked step
+  // ran 3-9x slower than the one-step path (its shared memory accesses are per-lane scalar loops),
+  // and no GPU has been measured yet.
+  if (derived.substeps == 0) derived.substeps = 1;
   derived.stepRate = desc.stepRate;
   if (desc.courantSquared != 0.0f) {
     if (!(isFiniteNumber(desc.courantSquared) && desc.courantSquared > 0.0f))

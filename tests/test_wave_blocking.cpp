@@ -135,7 +135,7 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit, every boundary
       {"mixed", {WaveBoundary::absorbing, WaveBoundary::sponge, WaveBoundary::fixed, WaveBoundary::reflective}},
       {"absorbing x, periodic y", {WaveBoundary::absorbing, WaveBoundary::absorbing, WaveBoundary::periodic, WaveBoundary::periodic}},
   };
-  for (const Setup& setup : setups) compare(setup, 0);
+  for (const Setup& setup : setups) compare(setup, 4);
 }
 
 TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles, drops, a body and blending", "[wave]") {
@@ -147,5 +147,5 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
       {"everything, mixed", {WaveBoundary::sponge, WaveBoundary::absorbing, WaveBoundary::reflective, WaveBoundary::fixed}, true, true},
   };
   for (const Setup& setup : setups)
-    for (uint32_t substeps : {0u, 2u, 3u}) compare(setup, substeps);
+    for (uint32_t substeps : {4u, 2u, 3u}) compare(setup, substeps);
 }

@@ -22,11 +22,16 @@
 //   2. uploads what setState() and setObstacles() queued;
 //   3. lands the disturbances (one dispatch over the rectangle they touch, or the whole grid when the
 //      blend image or a new mask is involved): queued drops, moved bodies, the blend image (added, then
-//      cleared); obstacle cells are held at 0;
-//   4. runs the steps, ONE dispatch each with a compute-to-compute barrier between them, whatever the
-//      boundary modes (an absorbing edge cell is computed by its inward neighbour's invocation);
-//   5. publishes the surface (when anything changed) and leaves it in WaveSimDesc::publishedState;
+//      cleared); obstacle cells are held at 0. A new mask (and the first record) also bakes the cell
+//      factors the steps read (sponge factor, obstacle mark). With blocking on and steps to run, drops
+//      and bodies alone need no dispatch of their own: the first step dispatch lands them;
+//   4. runs the steps with a compute-to-compute barrier between dispatches, whatever the boundary modes
+//      (an absorbing edge cell is computed by its inward neighbour): one dispatch per step when
+//      WaveSimDesc::substepsPerDispatch is 1, else ceil(steps / limit) blocked dispatches;
+//   5. publishes the surface (when anything changed) and leaves it in WaveSimDesc::publishedState; with
+//      blocking the last step dispatch does it (the surface is in GENERAL during the step dispatches);
 //   6. copies the non-finite counter into this frame's slot of a host-visible ring.
+// The seed's frame (two steps, a moving body, drops) is thus one dispatch with blocking, four without.
 // It clobbers the compute pipeline binding, compute descriptor set 0 and the compute push constants.
 //
 // Published encoding, chosen so that one bilinear fetch in the vertex stage gives everything:
@@ -95,15 +100,19 @@ struct WaveSimDesc {
   // frames: 1..8.
   uint32_t framesInFlight = 2;
 
-  // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): up to 4 when the
-  // device has the 21 KB of compute shared memory it needs, else 1. 1: one dispatch per step (the
-  // original path; two height images). 2..4: a workgroup loads a 32 x 32 tile of h and h_prev with a
-  // halo into shared memory, advances it that many steps and writes it to a second pair of height
-  // images (two more R32F images). Every boundary mode, obstacles, damping and disturbances work
-  // either way, and the results are the same bit for bit: each cell is computed by the same
-  // operations in the same order. A record of n steps takes ceil(n / limit) dispatches, and with
-  // blocking the queued drops and bodies land in the first of them and the last one publishes the
-  // surface (a frame of steps is then just those dispatches).
+  // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): currently 1 on every
+  // device, because on lavapipe, the one device measured, the blocked step ran 3-9x slower than one
+  // step per dispatch (glint-bench; lavapipe turns each shared-memory access into a per-lane loop);
+  // GPUs are unmeasured, so blocking is opt-in. 1: one dispatch per step (two height images). 2..4: each workgroup loads a 32 x 32 tile of h and h_prev with a halo of one
+  // cell per step (plus one when it publishes) into shared memory, advances it that many steps and
+  // writes it to a second pair of height images (two more R32F images, 8 bytes per cell; the pair
+  // stateImages() names alternates). Every boundary mode, obstacles, damping and disturbances work
+  // either way, and the results are the same bit for bit (tests/test_wave_blocking.cpp: tolerance 0):
+  // each cell is computed by the same operations in the same order, and halo cells beyond an edge
+  // are never computed but supplied by the edge rule (periodic: the wrapped cells themselves). A
+  // record of n steps takes ceil(n / limit) dispatches of nearly equal length. On a device without
+  // enough shared memory, 2..4 is an error (missingFeature). Only the pipelines a description needs
+  // are compiled: one step pipeline with blocking, two or four without.
   uint32_t substepsPerDispatch = 0;
 };
 
@@ -161,7 +170,8 @@ struct WaveObstacleImage {
 
 // Optional GPU timestamps around what record() does, for the engine's profiler: record() writes
 // query firstQuery at its start, firstQuery + 1 when the disturbances and steps are done (the
-// simulation) and firstQuery + 2 when the surface is published (stage: all commands). The engine owns
+// simulation) and firstQuery + 2 when the surface is published (stage: all commands). With blocking the
+// last step dispatch publishes, so both come after it: the publish counts as simulation. The engine owns
 // the timestamp query pool and resets those three queries before the record.
 struct WaveTimestamps {
   VkQueryPool pool = VK_NULL_HANDLE;
