@@ -31,7 +31,7 @@
 //   5. publishes the surface (when anything changed) and leaves it in WaveSimDesc::publishedState; with
 //      blocking the last step dispatch does it (the surface is in GENERAL during the step dispatches);
 //   6. copies the non-finite counter into this frame's slot of a host-visible ring.
-// The seed's frame (two steps, a moving body, drops) is thus one dispatch with blocking, four without.
+// The seed's frame (two steps, a moving body, drops) is one dispatch with blocking (2..4), four without.
 // It clobbers the compute pipeline binding, compute descriptor set 0 and the compute push constants.
 //
 // Published encoding, chosen so that one bilinear fetch in the vertex stage gives everything:
@@ -103,8 +103,8 @@ struct WaveSimDesc {
   // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): currently 1 on every
   // device, because on lavapipe, the one device measured, the blocked step ran 3-9x slower than one
   // step per dispatch (glint-bench; lavapipe turns each shared-memory access into a per-lane loop);
-  // GPUs are unmeasured, so blocking is opt-in. 1: one dispatch per step (two height images). 2..4: each workgroup loads a 32 x 32 tile of h and h_prev with a halo of one
-  // cell per step (plus one when it publishes) into shared memory, advances it that many steps and
+  // GPUs are unmeasured, so blocking is opt-in. 1: one dispatch per step (two height images).
+  // 2..4: each workgroup loads a 32 x 32 tile of h and h_prev with a halo of one cell per step (plus one when it publishes) into shared memory, advances it that many steps and
   // writes it to a second pair of height images (two more R32F images, 8 bytes per cell; the pair
   // stateImages() names alternates). Every boundary mode, obstacles, damping and disturbances work
   // either way, and the results are the same bit for bit (tests/test_wave_blocking.cpp: tolerance 0):
