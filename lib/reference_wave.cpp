@@ -126,7 +126,11 @@ void WaveReference::setBody(uint32_t index, const WaveBody& body) {
 }
 
 void WaveReference::removeBody(uint32_t index) {
-  if (index < bodies_.size()) bodies_[index] = {};
+  if (index >= bodies_.size()) return;
+  Body& body = bodies_[index];
+  if (body.applied) body.lifted = body.applied;
+  body.applied.reset();
+  body.pending.reset();
 }
 
 void WaveReference::addDisplacement(std::span<const float> delta) {
@@ -138,10 +142,16 @@ void WaveReference::addDisplacement(std::span<const float> delta) {
 std::vector<WaveFootprint> WaveReference::pendingFootprints() const {
   std::vector<WaveFootprint> footprints;
   for (const WaveDrop& drop : drops_) footprints.push_back(dropFootprint(drop));
+  const uint32_t w = parameters_.width, h = parameters_.height;
   for (const Body& body : bodies_) {
-    if (!body.applied || !body.pending || samePose(*body.applied, *body.pending)) continue;
-    footprints.push_back(bodyFootprint(*body.applied, +1.0f, parameters_.width, parameters_.height));
-    footprints.push_back(bodyFootprint(*body.pending, -1.0f, parameters_.width, parameters_.height));
+    if (body.lifted) footprints.push_back(bodyFootprint(*body.lifted, +1.0f, w, h));
+    if (!body.pending) continue;
+    if (!body.applied) {
+      footprints.push_back(bodyFootprint(*body.pending, -1.0f, w, h));
+    } else if (!samePose(*body.applied, *body.pending)) {
+      footprints.push_back(bodyFootprint(*body.applied, +1.0f, w, h));
+      footprints.push_back(bodyFootprint(*body.pending, -1.0f, w, h));
+    }
   }
   return footprints;
 }
@@ -168,6 +178,7 @@ void WaveReference::applyDisturbances() {
   }
   drops_.clear();
   for (Body& body : bodies_) {
+    body.lifted.reset();
     if (body.pending) body.applied = body.pending;
     body.pending.reset();
   }

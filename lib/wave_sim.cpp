@@ -340,10 +340,11 @@ struct WaveSim::State {
   std::vector<WaveDrop> drops;
   struct Body {
     bool present = false;
-    bool placed = false;  // `applied` has been landed once
+    bool placed = false;  // `applied` is pressed into the water
     WaveBody applied;
     WaveBody pending;
     bool hasPending = false;
+    bool lift = false;    // removed: `applied` gives its volume back at the next record
   };
   std::vector<Body> bodies;
   std::vector<float> pendingState;  // h then h_prev
@@ -762,9 +763,17 @@ WaveSim::State::Landing WaveSim::State::disturbances(VkCommandBuffer cmd, uint32
   };
   for (const WaveDrop& drop : drops) add(reference::dropFootprint(drop));
   drops.clear();
+  // The same order as reference::WaveReference::pendingFootprints, so the sums round the same way.
   for (Body& body : bodies) {
+    if (body.lift) {
+      add(reference::bodyFootprint(body.applied, +1.0f, w, h));
+      body.lift = false;
+      body.placed = false;
+    }
     if (!body.present || !body.hasPending) continue;
-    if (body.placed && !samePose(body.applied, body.pending)) {
+    if (!body.placed) {
+      add(reference::bodyFootprint(body.pending, -1.0f, w, h));
+    } else if (!samePose(body.applied, body.pending)) {
       add(reference::bodyFootprint(body.applied, +1.0f, w, h));
       add(reference::bodyFootprint(body.pending, -1.0f, w, h));
     }
@@ -1029,7 +1038,10 @@ Status WaveSim::removeBody(uint32_t index) {
   if (index >= s.bodies.size())
     return invalid("WaveSim::removeBody: index = " + std::to_string(index) +
                    ": out of range (WaveSimDesc.maxBodies = " + std::to_string(s.bodies.size()) + ")");
-  s.bodies[index] = {};
+  State::Body& body = s.bodies[index];
+  body.present = false;
+  body.hasPending = false;
+  body.lift = body.placed;  // lifted out at the next record: the water gets its volume back
   return {};
 }
 

@@ -419,7 +419,8 @@ TEST_CASE("a drop is the stated bump and a moving body conserves the volume", "[
   const double dropVolume = test::sum(field.current);
   CHECK(dropVolume == Approx(0.3 * 3.14159265 * 16 / 3).epsilon(0.02));
 
-  // A boat sailing a circle for 120 frames: the water's total stays what the drop gave it.
+  // A boat lowered in, sailing a circle for 120 frames, then lifted out: while it floats the water holds
+  // the drop's volume less the boat's; lifted out, exactly the drop's again.
   const WaveBody shape{32.0f, 32.0f, 0.0f, 6.0f, 2.5f, 0.3f};
   const double boatVolume = shape.depth * 3.14159265 * shape.halfLength * shape.halfWidth / 3;
   // One submit per frame: the frame's footprints live in its ring slot until the GPU has run it.
@@ -433,11 +434,18 @@ TEST_CASE("a drop is the stated bump and a moving body conserves the volume", "[
     GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim.recordSteps(cmd, 2); }));
   }
   field = test::readState(sim);
-  const double volume = test::sum(field.current);
-  std::printf("moving body: volume %.6g before, %.6g after 120 moves (boat volume %.4g, relative change %.2g)\n",
-              dropVolume, volume, boatVolume, std::abs(volume - dropVolume) / boatVolume);
-  CHECK(std::abs(volume - dropVolume) < 1e-4 * boatVolume);
+  const double floating = test::sum(field.current);
   CHECK(test::maxAbs(field.current) > 0.05 * shape.depth);  // it did make waves
+  // The discrete footprint holds the ellipse's volume to within the sampling of 6 x 2.5 cells.
+  CHECK(dropVolume - floating == Approx(boatVolume).epsilon(0.03));
+  GLINT_REQUIRE_OK(sim.removeBody(0));
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim.recordSteps(cmd, 2); }));
+  field = test::readState(sim);
+  const double volume = test::sum(field.current);
+  std::printf("moving body: volume %.6g before, %.6g while it floats, %.6g lifted out after 120 moves (boat volume "
+              "%.4g, relative change %.2g)\n",
+              dropVolume, floating, volume, boatVolume, std::abs(volume - dropVolume) / boatVolume);
+  CHECK(std::abs(volume - dropVolume) < 1e-4 * boatVolume);
 }
 
 TEST_CASE("setPhysics changes speed and damping at run time, validated like create", "[wave][errors]") {

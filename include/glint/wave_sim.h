@@ -204,11 +204,14 @@ class WaveSim {
   // A drop, landing at the next record(). Errors: a non-finite field, radius <= 0, a centre outside the
   // grid ([0, width] x [0, height]), or more than maxDropsPerFrame drops queued.
   Status addDrop(const WaveDrop& drop);
-  // Sets the pose of body `index` (< maxBodies) for the next record(). Its first pose only places it;
-  // each record() after a pose change lands the volume-conserving displacement (see WaveBody).
+  // Sets the pose of body `index` (< maxBodies) for the next record(). The record after its first pose
+  // presses it into the water; each record() after a pose change lands the volume-conserving
+  // displacement of the move (see WaveBody).
   // Errors: an index out of range, a non-finite field, half sizes <= 0, a centre outside the grid.
   Status setBody(uint32_t index, const WaveBody& body);
-  Status removeBody(uint32_t index);  // forgets the body; the water keeps what it did
+  // Lifts the body out at the next record() (its footprint's volume comes back); the water keeps the
+  // waves it made.
+  Status removeBody(uint32_t index);
 
   // Replaces the whole state at the next record() (previousHeight empty: at rest, h_prev = h).
   // width * height values each, row-major, finite. Host memory for the upload (F slots) is allocated

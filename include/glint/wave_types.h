@@ -57,10 +57,12 @@ struct WaveDrop {
   float amplitude = -0.1f;
 };
 
-// A moving body (a boat): an elliptical footprint that displaces water where it is. Each time its pose
-// changes, the water gets the old footprint's displaced volume back and loses the new footprint's,
-// so the total volume is conserved exactly while both footprints lie in open water (a footprint cut
-// by the grid's edge is rescaled to the part inside; one cut by obstacles is not).
+// A moving body (a boat): an elliptical footprint that displaces water where it is. Its first pose
+// presses the footprint into the water (the water loses the body's displaced volume); each time its
+// pose changes, the water gets the old footprint's volume back and loses the new footprint's; removing
+// it gives the last footprint's volume back. So a move conserves the total exactly while both
+// footprints lie in open water (a footprint cut by the grid's edge is rescaled to the part inside; one
+// cut by obstacles is not), and a body leaves the total as it found it.
 // The footprint's profile is depth * (1 - u^2)^2 with u the elliptical radius (u = 1 on the outline).
 struct WaveBody {
   float x = 0;           // centre, in cells

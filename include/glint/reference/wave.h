@@ -106,7 +106,8 @@ class WaveReference {
   void clearObstacles();
 
   void addDrop(const WaveDrop& drop);
-  // The first pose of a body only places it; each later pose moves it (see WaveBody).
+  // The first pose of a body lowers it into the water; each later pose moves it; removeBody lifts it
+  // out (see WaveBody).
   void setBody(uint32_t index, const WaveBody& body);
   void removeBody(uint32_t index);
   // Added into the water (and then forgotten) by the next applyDisturbances(): the blending path.
@@ -137,8 +138,9 @@ class WaveReference {
   void writeMurCell(int32_t edgeX, int32_t edgeY, int32_t inX, int32_t inY, float inNew, float coefficient);
 
   struct Body {
-    std::optional<WaveBody> applied;
+    std::optional<WaveBody> applied;  // pressed into the water
     std::optional<WaveBody> pending;
+    std::optional<WaveBody> lifted;   // removed: gives its volume back at the next applyDisturbances()
   };
 
   WaveParameters parameters_;
