@@ -688,6 +688,9 @@ Status checkRecord(const ToksvigMipGeneratorDesc& desc, const ToksvigMipRecordDe
     return invalid(r + ".outputsAfter.layout = " + std::to_string(int(record.outputsAfter.layout)) +
                    ": the outputs can be left in GENERAL, SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or "
                    "TRANSFER_SRC_OPTIMAL");
+  // The next record's barrier waits on these stages before overwriting the outputs.
+  if (record.outputsAfter.stages == VK_PIPELINE_STAGE_2_NONE)
+    return invalid(r + ".outputsAfter.stages = 0: name the stages that read the outputs");
   return {};
 }
 

@@ -509,6 +509,9 @@ TEST_CASE("bad descriptions are refused with the field and value named", "[toksv
     record.hostPixels = pixels;
     record.outputsAfter.layout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
     CHECK(generator->record(cmd, record).message().find("outputsAfter.layout") != std::string::npos);
+    record.outputsAfter = kSampledByCompute;
+    record.outputsAfter.stages = VK_PIPELINE_STAGE_2_NONE;
+    CHECK(generator->record(cmd, record).message().find("outputsAfter.stages = 0") != std::string::npos);
   }));
   CHECK(generator->outputState().layout == VK_IMAGE_LAYOUT_UNDEFINED);  // nothing was recorded
 

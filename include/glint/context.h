@@ -50,7 +50,11 @@ struct ContextDesc {
   VkInstance instance = VK_NULL_HANDLE;
   VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
   VkDevice device = VK_NULL_HANDLE;
-  // The family of the queue(s) that will run glint's command buffers: it needs compute.
+  // The family of the queue(s) that will run glint's command buffers: it needs compute. glint's images
+  // are VK_SHARING_MODE_EXCLUSIVE and its barriers do no queue-family ownership transfer, so the
+  // engine's passes that use them run on this family too. The default hand-over states
+  // (kSampledByVertexAndFragment) name graphics stages, which only a family with graphics may wait on:
+  // with a compute-only family, hand glint states that name compute stages (kSampledByCompute).
   uint32_t queueFamilyIndex = 0;
   // The API version the instance was created with (VkApplicationInfo::apiVersion): at least 1.3.
   uint32_t apiVersion = 0;
