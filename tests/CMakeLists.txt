@@ -222,3 +222,40 @@ if(TARGET glint-bench)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output/bench)
   set_tests_properties(bench.quick_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
 endif()
+
+# The sanitizer build (GLINT_SANITIZE): every test runs with the sanitizer options and suppressions of
+# tests/sanitizers/, and canaries prove that a bug of ours is still reported.
+include(${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/sanitizers.cmake)
+glint_sanitizer_support(glint-tests)
+glint_sanitizer_test_environment(glint-tests)
+if(TARGET glint-io-tests)
+  glint_sanitizer_support(glint-io-tests)
+  glint_sanitizer_test_environment(glint-io-tests)
+endif()
+if(GLINT_SANITIZE)
+  # The consumers link the sanitized libglint.a, so they build with the same compiler and sanitizers
+  # (CMake reads CC, CXX, CXXFLAGS and LDFLAGS when it first configures them).
+  set_property(TEST consumer.find_package consumer.add_subdirectory APPEND PROPERTY ENVIRONMENT
+    ${GLINT_SANITIZER_ENVIRONMENT} CC=${CMAKE_C_COMPILER} CXX=${CMAKE_CXX_COMPILER}
+    "CXXFLAGS=-fsanitize=address,undefined -fno-sanitize-recover=undefined" "LDFLAGS=-fsanitize=address,undefined")
+
+  add_executable(glint-sanitizer-canary sanitizers/canary.cpp self_test_kernel.cpp)
+  target_link_libraries(glint-sanitizer-canary PRIVATE glint::glint glint_shaders ${CMAKE_DL_LIBS})
+  target_include_directories(glint-sanitizer-canary PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
+  target_compile_definitions(glint-sanitizer-canary PRIVATE VK_NO_PROTOTYPES)
+  target_compile_options(glint-sanitizer-canary PRIVATE -fno-exceptions -fno-rtti)
+  glint_sanitizer_support(glint-sanitizer-canary)
+  foreach(bug_and_report IN ITEMS
+      "heap-buffer-overflow|ERROR: AddressSanitizer: heap-buffer-overflow[^\n]*\n.*canary.cpp"
+      "signed-integer-overflow|canary.cpp:[0-9]+:[0-9]+: runtime error: signed integer overflow"
+      "leak|ERROR: LeakSanitizer: detected memory leaks.*canary.cpp")
+    string(REPLACE "|" ";" pair "${bug_and_report}")
+    list(GET pair 0 bug)
+    list(GET pair 1 report)
+    add_test(NAME sanitizer.canary.${bug}
+      COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:glint-sanitizer-canary>;${bug}" "-DREPORT=${report}"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/expect_report.cmake)
+    set_tests_properties(sanitizer.canary.${bug} PROPERTIES LABELS sanitizer
+                         ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
+  endforeach()
+endif()
