@@ -359,6 +359,7 @@ Result<HeadlessDevice> HeadlessDevice::create(const HeadlessDesc& desc) {
   c.deviceCreateInfo = &s->deviceInfo;
   c.getInstanceProcAddr = s->getInstanceProcAddr;
   c.getDeviceProcAddr = s->vk.vkGetDeviceProcAddr;
+  if (desc.adjustContextDesc) desc.adjustContextDesc(c);
   Result<Context> context = Context::create(c);
   if (!context) return context.status();
   s->context.emplace(std::move(context).value());

@@ -23,6 +23,8 @@ add_executable(glint-tests
   test_toksvig_mips.cpp
   toksvig_test_support.cpp
   ${GLINT_VOLK_SOURCE_DIR}/volk.c
+  resource_ledger.cpp
+  test_resource_accounting.cpp
 )
 target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
@@ -38,6 +40,7 @@ if(TARGET glint::io)
     gpu.cpp
     test_io.cpp
     test_wave_tool.cpp
+    resource_ledger.cpp
   )
   # Normal-map files and the Toksvig chain on the real maps; the tests write odd files with OpenImageIO.
   target_sources(glint-io-tests PRIVATE test_normal_map_files.cpp test_toksvig_real_maps.cpp toksvig_test_support.cpp)

@@ -30,6 +30,8 @@ HeadlessDevice& device() {
     desc.validation = true;
     desc.synchronizationValidation = true;
     desc.validationCallback = &onValidation;
+    // Everything glint creates on the test device is counted (tests/resource_ledger.h).
+    desc.adjustContextDesc = [](ContextDesc& contextDesc) { ledger().install(contextDesc); };
     Result<HeadlessDevice> created = HeadlessDevice::create(desc);
     if (!created) {
       std::fprintf(stderr, "cannot create the test device: %s\n", created.message().c_str());
@@ -44,11 +46,18 @@ Context& context() { return device().context(); }
 
 uint32_t totalValidationMessages() { return g_total.load(); }
 
-GpuTest::GpuTest() { device().resetValidationMessageCount(); }
+GpuTest::GpuTest() {
+  device().resetValidationMessageCount();
+  ledgerAtStart_ = ledger().snapshot();
+}
 
 GpuTest::~GpuTest() {
   INFO("last validation message: " << device().lastValidationMessage());
   CHECK(device().validationMessageCount() == 0);
+  // Whatever the test created through glint, it destroyed, with the allocator it was given.
+  const LedgerSnapshot end = ledger().snapshot();
+  INFO("left behind by the test: " << end.differenceFrom(ledgerAtStart_));
+  CHECK(end == ledgerAtStart_);
 }
 
 // Destroys the device before static destruction ends, so the layer can report leaks while it still

@@ -2,13 +2,16 @@
 // once per test process, with the validation layer and synchronization validation on.
 //
 // Every test that touches the GPU declares a GpuTest at its top: when the test ends it fails the test
-// if any validation warning or error was reported during it. The test main also fails the whole run
+// if any validation warning or error was reported during it, or if the test left a glint object, device
+// memory or host memory allocated through the test device's Context (see resource_ledger.h). The test main also fails the whole run
 // if a message arrived outside such a scope.
 #pragma once
 
 #include <glint/headless.h>
 
 #include <catch2/catch.hpp>
+
+#include "resource_ledger.h"
 
 namespace glint::test {
 
@@ -24,6 +27,9 @@ class GpuTest {
   ~GpuTest();
   GpuTest(const GpuTest&) = delete;
   GpuTest& operator=(const GpuTest&) = delete;
+
+ private:
+  LedgerSnapshot ledgerAtStart_;
 };
 
 }  // namespace glint::test

@@ -36,6 +36,11 @@ struct HeadlessDesc {
   // Receives every validation message (after counting it). Null: messages go to stderr.
   MessageCallback validationCallback = nullptr;
   void* validationUserData = nullptr;
+  // Called with the ContextDesc just before glint's Context is created on this device. Tests replace its
+  // allocator and entry points here with ones that count, or fail, what glint creates: its objects and
+  // the staging buffers of readImage and writeImage. The device's own instance, device, command pool
+  // and fence never go through them.
+  std::function<void(ContextDesc&)> adjustContextDesc;
 };
 
 // Where an image to transfer is, and how to find it there.

@@ -1,0 +1,160 @@
+// Resource accounting: everything glint creates is destroyed, with the allocator it was given, and
+// creating and destroying each object type a thousand times leaves host and device memory flat.
+//
+// A new object type plugs in with one more entry in objectCycles() below:
+//   list.push_back({"WaveSim", kCycles, [](HeadlessDevice& device) {
+//     return WaveSim::create(device.context(), smallDesc()).status();   // the temporary dies here
+//   }});
+// and both thousand-cycle tests (with validation, and for process memory) run it. Its Vulkan objects are counted by the ledger
+// as long as their types are in GLINT_LEDGER_OBJECTS (resource_ledger.h).
+#include <glint/context.h>
+#include <glint/headless.h>
+
+#include <cstring>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "gpu.h"
+#include "resources.h"
+#include "self_test_kernel.h"
+#include "vulkan_functions.h"
+
+using namespace glint;
+
+namespace {
+
+constexpr uint32_t kCycles = 1000;
+// Over the 900 measured cycles (225 for the transfers): a leak of 300 bytes per cycle (1.2 KiB for the
+// transfers) exceeds the heap bound; lavapipe itself keeps about 25 bytes per shader module. Resident memory is looser: memory freed by the driver's threads
+// stays resident in their allocator arenas, and a pipeline's compiled code is freed only at a later
+// submission, so it varies by a few MiB from one run to the next.
+constexpr test::MemoryBounds kProcessBounds{256 << 10, 16 << 20};
+
+}  // namespace
+
+TEST_CASE("every create and destroy glint loads is counted by the ledger", "[resources]") {
+  // A function added to glint's table that makes or frees something must be wrapped by the ledger
+  // (GLINT_LEDGER_OBJECTS), or the accounting tests would not see what it makes.
+  const char* const names[] = {
+#define GLINT_NAME(name) #name,
+      GLINT_DEVICE_FUNCTIONS(GLINT_NAME)
+#undef GLINT_NAME
+  };
+  for (const char* name : names) {
+    const bool makesOrFrees = std::strncmp(name, "vkCreate", 8) == 0 || std::strncmp(name, "vkDestroy", 9) == 0 ||
+                              std::strncmp(name, "vkAllocate", 10) == 0 || std::strncmp(name, "vkFree", 6) == 0;
+    INFO(name);
+    if (makesOrFrees) CHECK(test::ResourceLedger::wraps(name));
+  }
+}
+
+TEST_CASE("the ledger sees an object that is not destroyed, and its memory", "[resources]") {
+  test::GpuTest gpu;
+  const detail::ContextState& context = test::context().state();
+  const test::LedgerSnapshot before = test::ledger().snapshot();
+  detail::ImageDesc desc;
+  desc.format = VK_FORMAT_R32_SFLOAT;
+  desc.width = 64;
+  desc.height = 64;
+  desc.usage = VK_IMAGE_USAGE_STORAGE_BIT;
+  Result<detail::GpuImage> image = detail::createImage(context, desc);
+  GLINT_REQUIRE_OK(image);
+  const test::LedgerSnapshot during = test::ledger().snapshot();
+  CHECK(during.liveObjects[size_t(test::ObjectType::Image)] == before.liveObjects[size_t(test::ObjectType::Image)] + 1);
+  CHECK(during.liveObjects[size_t(test::ObjectType::ImageView)] ==
+        before.liveObjects[size_t(test::ObjectType::ImageView)] + 1);
+  CHECK(during.deviceMemoryBytes >= before.deviceMemoryBytes + 64 * 64 * 4);
+  CHECK(during.hostAllocations > before.hostAllocations);  // lavapipe allocates through the callbacks
+  CHECK(during.differenceFrom(before).find("VkImage +1") != std::string::npos);
+  detail::destroy(context, image.value());
+  CHECK(test::ledger().snapshot() == before);
+}
+
+namespace {
+
+// One create-and-destroy cycle of each object type glint has, on a device, and how many cycles to run.
+struct ObjectCycle {
+  const char* name;
+  uint32_t cycles;
+  std::function<Status(HeadlessDevice&)> run;
+};
+
+std::vector<ObjectCycle> objectCycles() {
+  std::vector<ObjectCycle> list;
+  list.push_back({"Context", kCycles, [](HeadlessDevice& device) {
+                    return Context::create(device.contextDesc()).status();
+                  }});
+  list.push_back({"compute pipeline, storage image, descriptor pool and set (the self-test kernel)", kCycles,
+                  [](HeadlessDevice& device) { return test::SelfTestKernel::create(device.context().state()).status(); }});
+  list.push_back({"image with a view of each mip level", kCycles, [](HeadlessDevice& device) -> Status {
+                    const detail::ContextState& context = device.context().state();
+                    detail::ImageDesc desc;
+                    desc.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+                    desc.width = 32;
+                    desc.height = 16;
+                    desc.mipLevels = detail::mipCount(32, 16);
+                    desc.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT;
+                    Result<detail::GpuImage> image = detail::createImage(context, desc);
+                    if (!image) return image.status();
+                    Status status;
+                    for (uint32_t mip = 0; mip < desc.mipLevels && status.ok(); ++mip) {
+                      Result<VkImageView> view = detail::createMipView(context, image.value(), mip);
+                      if (view) context.vk.vkDestroyImageView(context.device, view.value(), context.allocator);
+                      status = view.status();
+                    }
+                    detail::destroy(context, image.value());
+                    return status;
+                  }});
+  list.push_back({"device-local and host-visible buffers", kCycles, [](HeadlessDevice& device) -> Status {
+                    const detail::ContextState& context = device.context().state();
+                    for (detail::MemoryUse use : {detail::MemoryUse::deviceLocal, detail::MemoryUse::hostVisible}) {
+                      Result<detail::GpuBuffer> buffer = detail::createBuffer(
+                          context, 4096, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, use, "accounting buffer");
+                      if (!buffer) return buffer.status();
+                      detail::destroy(context, buffer.value());
+                    }
+                    return {};
+                  }});
+  // A submit and a wait each, so a few hundred: enough to show a leak per call.
+  list.push_back({"HeadlessDevice::writeImage and readImage (their staging buffers)", kCycles / 4,
+                  [](HeadlessDevice& device) -> Status {
+                    Result<test::SelfTestKernel> kernel = test::SelfTestKernel::create(device.context().state());
+                    if (!kernel) return kernel.status();
+                    ImageRegion region;
+                    region.image = kernel->image().image;
+                    region.format = VK_FORMAT_R32_SFLOAT;
+                    region.width = test::SelfTestKernel::kWidth;
+                    region.height = test::SelfTestKernel::kHeight;
+                    const std::vector<float> texels(size_t(region.width) * region.height, 0.5f);
+                    if (Status status = device.writeImage(region, std::as_bytes(std::span(texels)), kTransferSource); !status)
+                      return status;
+                    region.state = kTransferSource;
+                    return device.readImage(region).status();
+                  }});
+  return list;
+}
+
+}  // namespace
+
+TEST_CASE("each object type created and destroyed a thousand times leaves nothing behind", "[resources]") {
+  // On the test device: validation on, so every cycle is also checked by the layer.
+  test::GpuTest gpu;
+  for (const ObjectCycle& cycle : objectCycles()) {
+    INFO(cycle.name);
+    test::expectFlatResources(test::device(), cycle.cycles, std::nullopt, [&] { return cycle.run(test::device()); });
+  }
+}
+
+TEST_CASE("each object type created and destroyed a thousand times leaves process memory flat", "[resources]") {
+  // On a device without the validation layer, which keeps memory of its own for each pipeline it saw
+  // (lsan.supp); the ledger counts this device's objects too.
+  HeadlessDesc desc;
+  desc.adjustContextDesc = [](ContextDesc& contextDesc) { test::ledger().install(contextDesc); };
+  Result<HeadlessDevice> device = HeadlessDevice::create(desc);
+  GLINT_REQUIRE_OK(device);
+  for (const ObjectCycle& cycle : objectCycles()) {
+    INFO(cycle.name);
+    test::expectFlatResources(device.value(), cycle.cycles, kProcessBounds, [&] { return cycle.run(device.value()); });
+  }
+}
