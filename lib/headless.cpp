@@ -40,6 +40,7 @@ namespace {
   X(vkDestroyCommandPool)                  \
   X(vkResetCommandPool)                    \
   X(vkAllocateCommandBuffers)              \
+  X(vkFreeCommandBuffers)                  \
   X(vkBeginCommandBuffer)                  \
   X(vkEndCommandBuffer)                    \
   X(vkQueueSubmit2)                        \
@@ -417,7 +418,9 @@ Status HeadlessDevice::submit(const std::function<void(VkCommandBuffer)>& record
     if (result == VK_SUCCESS) result = s.fn.vkWaitForFences(s.device, 1, &s.fence, VK_TRUE, UINT64_MAX);
     s.fn.vkResetFences(s.device, 1, &s.fence);
   }
-  // One command buffer at a time: resetting the pool frees it.
+  // Resetting the pool only resets its command buffers: each one is freed, or every submit would leave
+  // one more behind in the pool for as long as the device lives.
+  s.fn.vkFreeCommandBuffers(s.device, s.commandPool, 1, &cmd);
   s.fn.vkResetCommandPool(s.device, s.commandPool, 0);
   if (result != VK_SUCCESS) return Status::vulkan(result, "submitting a one-shot command buffer");
   return {};

@@ -158,3 +158,18 @@ TEST_CASE("each object type created and destroyed a thousand times leaves proces
     test::expectFlatResources(device.value(), cycle.cycles, kProcessBounds, [&] { return cycle.run(device.value()); });
   }
 }
+
+TEST_CASE("a thousand submissions leave the headless device's memory flat", "[resources]") {
+  // Regression: HeadlessDevice::submit allocated a command buffer per call and only reset the pool,
+  // which keeps them all, so every submit kept about 5 KiB until the device was destroyed. A device
+  // without the validation layer, which itself keeps a few KiB per submission.
+  Result<HeadlessDevice> device = HeadlessDevice::create();
+  GLINT_REQUIRE_OK(device);
+  auto submitEmpty = [&] { return device->submit([](VkCommandBuffer) {}); };
+  for (int i = 0; i < 200; ++i) GLINT_REQUIRE_OK(submitEmpty());
+  const test::ProcessMemory before = test::processMemory();
+  for (int i = 0; i < 2000; ++i) GLINT_REQUIRE_OK(submitEmpty());
+  const int64_t growth = test::processMemory().heap - before.heap;
+  INFO("heap grew by " << growth << " bytes over 2000 submissions");
+  CHECK(growth <= (1 << 20));  // 2000 leaked command buffers were about 10 MiB
+}
