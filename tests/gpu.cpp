@@ -3,15 +3,33 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace glint::test {
 
 namespace {
 
 std::atomic<uint32_t> g_total{0};
+std::mutex g_mutex;
+std::string g_last;
+std::vector<std::string> g_tolerated;
+uint32_t g_toleratedSeen = 0;
 
 void onValidation(MessageSeverity severity, const char* message, void*) {
+  {
+    std::lock_guard lock(g_mutex);
+    for (const std::string& tolerated : g_tolerated) {
+      if (tolerated == message) {
+        ++g_toleratedSeen;
+        return;
+      }
+    }
+    g_last = message;
+  }
   g_total.fetch_add(1);
   std::fprintf(stderr, "validation %s: %s\n", severity == MessageSeverity::error ? "error" : "warning", message);
 }
@@ -47,17 +65,37 @@ Context& context() { return device().context(); }
 uint32_t totalValidationMessages() { return g_total.load(); }
 
 GpuTest::GpuTest() {
-  device().resetValidationMessageCount();
+  device();
+  messagesAtStart_ = g_total.load();
   ledgerAtStart_ = ledger().snapshot();
 }
 
 GpuTest::~GpuTest() {
-  INFO("last validation message: " << device().lastValidationMessage());
-  CHECK(device().validationMessageCount() == 0);
+  {
+    std::lock_guard lock(g_mutex);
+    INFO("last validation message: " << g_last);
+    CHECK(g_total.load() - messagesAtStart_ == 0);
+  }
   // Whatever the test created through glint, it destroyed, with the allocator it was given.
   const LedgerSnapshot end = ledger().snapshot();
   INFO("left behind by the test: " << end.differenceFrom(ledgerAtStart_));
   CHECK(end == ledgerAtStart_);
+}
+
+ToleratedMessages::ToleratedMessages(std::vector<std::string> messages) {
+  std::lock_guard lock(g_mutex);
+  g_tolerated = std::move(messages);
+  g_toleratedSeen = 0;
+}
+
+ToleratedMessages::~ToleratedMessages() {
+  std::lock_guard lock(g_mutex);
+  g_tolerated.clear();
+}
+
+uint32_t ToleratedMessages::seen() const {
+  std::lock_guard lock(g_mutex);
+  return g_toleratedSeen;
 }
 
 // Destroys the device before static destruction ends, so the layer can report leaks while it still

@@ -11,6 +11,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <string>
+#include <vector>
+
 #include "resource_ledger.h"
 
 namespace glint::test {
@@ -29,7 +32,20 @@ class GpuTest {
   GpuTest& operator=(const GpuTest&) = delete;
 
  private:
+  uint32_t messagesAtStart_ = 0;
   LedgerSnapshot ledgerAtStart_;
+};
+
+// While one lives, a message that is exactly one of `messages` is not counted as a failure: for tests
+// that inject a failure on purpose. Mesa's drivers report each VkResult error they return to the debug
+// messenger, with the bare result name as the message ("VK_ERROR_OUT_OF_HOST_MEMORY"). One at a time.
+class ToleratedMessages {
+ public:
+  explicit ToleratedMessages(std::vector<std::string> messages);
+  ~ToleratedMessages();
+  ToleratedMessages(const ToleratedMessages&) = delete;
+  ToleratedMessages& operator=(const ToleratedMessages&) = delete;
+  uint32_t seen() const;
 };
 
 }  // namespace glint::test

@@ -421,6 +421,9 @@ ResourceLedger& ledger() {
 uint32_t sweepFailures(Failure kind, const std::function<Status()>& attempt) {
   constexpr uint64_t kMostFailurePoints = 100000;  // a bound, so that a retry loop cannot hang the test
   ResourceLedger& l = ledger();
+  // The driver reports the out-of-memory errors it returns when its allocations fail.
+  std::optional<ToleratedMessages> driverReports;
+  if (kind == Failure::hostAllocation) driverReports.emplace(std::vector<std::string>{"VK_ERROR_OUT_OF_HOST_MEMORY"});
   uint32_t failures = 0;
   for (uint64_t successes = 0; successes < kMostFailurePoints; ++successes) {
     const LedgerSnapshot before = l.snapshot();

@@ -1,0 +1,140 @@
+// Failure paths: when an allocation fails (the allocation callbacks return null, a Vulkan call runs out
+// of memory, a request is larger than the heap), creation returns an error with its message and leaves
+// nothing half-built: test::sweepFailures fails every allocation point in turn and checks the ledger.
+//
+// A new object type plugs in with one TEST_CASE (or one more line in an existing one):
+//   test::GpuTest gpu;
+//   for (test::Failure kind : kAllFailures)
+//     test::sweepFailures(kind, [&] { return WaveSim::create(test::context(), desc).status(); });
+#include <glint/context.h>
+#include <glint/headless.h>
+
+#include <cstring>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "gpu.h"
+#include "pipelines.h"
+#include "resources.h"
+#include "self_test_kernel.h"
+#include "shader_interface.h"
+
+#include <glint_shaders/self_test_comp.spv.h>
+
+using namespace glint;
+
+namespace {
+
+constexpr test::Failure kAllFailures[] = {test::Failure::hostAllocation, test::Failure::vulkanCall};
+
+const char* name(test::Failure kind) {
+  return kind == test::Failure::hostAllocation ? "host allocations through the callbacks fail"
+                                               : "Vulkan calls fail";
+}
+
+}  // namespace
+
+TEST_CASE("Context::create fails cleanly when allocations fail", "[failures]") {
+  test::GpuTest gpu;
+  const ContextDesc desc = test::device().contextDesc();
+  for (test::Failure kind : kAllFailures) {
+    INFO(name(kind));
+    test::sweepFailures(kind, [&] { return Context::create(desc).status(); });
+  }
+}
+
+TEST_CASE("the self-test kernel (pipeline, image, descriptors) fails cleanly at every allocation", "[failures]") {
+  test::GpuTest gpu;
+  const detail::ContextState& context = test::context().state();
+  for (test::Failure kind : kAllFailures) {
+    INFO(name(kind));
+    const uint32_t points = test::sweepFailures(kind, [&] { return test::SelfTestKernel::create(context).status(); });
+    CHECK(points > 0);  // it allocates, so something must have failed along the way
+  }
+}
+
+TEST_CASE("images, views, buffers, pipelines and descriptor pools fail cleanly at every allocation", "[failures]") {
+  test::GpuTest gpu;
+  const detail::ContextState& context = test::context().state();
+  std::vector<std::pair<const char*, std::function<Status()>>> attempts;
+  attempts.emplace_back("createImage and createMipView", [&]() -> Status {
+    detail::ImageDesc desc;
+    desc.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+    desc.width = 16;
+    desc.height = 8;
+    desc.mipLevels = 2;
+    desc.usage = VK_IMAGE_USAGE_STORAGE_BIT;
+    desc.name = "failing image";
+    Result<detail::GpuImage> image = detail::createImage(context, desc);
+    if (!image) return image.status();
+    Result<VkImageView> view = detail::createMipView(context, image.value(), 1);
+    if (view) context.vk.vkDestroyImageView(context.device, view.value(), context.allocator);
+    detail::destroy(context, image.value());
+    return view.status();
+  });
+  for (detail::MemoryUse use : {detail::MemoryUse::deviceLocal, detail::MemoryUse::hostVisible}) {
+    attempts.emplace_back(use == detail::MemoryUse::deviceLocal ? "createBuffer (device-local)"
+                                                                : "createBuffer (host-visible, mapped)",
+                          [&context, use]() -> Status {
+                            Result<detail::GpuBuffer> buffer = detail::createBuffer(
+                                context, 256, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, use, "failing buffer");
+                            if (buffer) detail::destroy(context, buffer.value());
+                            return buffer.status();
+                          });
+  }
+  const VkDescriptorSetLayoutBinding bindings[] = {detail::computeBinding(0, VK_DESCRIPTOR_TYPE_STORAGE_IMAGE)};
+  attempts.emplace_back("createComputePipeline, createDescriptorPool, allocateDescriptorSet", [&]() -> Status {
+    detail::ComputePipelineDesc desc;
+    desc.name = "failing pipeline";
+    desc.spirv = spirv::self_test_comp;
+    desc.bindings = bindings;
+    desc.pushConstantSize = sizeof(glint::gpu::SelfTestConstants);
+    Result<detail::ComputePipeline> pipeline = detail::createComputePipeline(context, desc);
+    if (!pipeline) return pipeline.status();
+    Result<VkDescriptorPool> pool = detail::createDescriptorPool(context, bindings, 1, "failing pool");
+    Status status = pool.status();
+    if (pool) {
+      status = detail::allocateDescriptorSet(context, pool.value(), pipeline->setLayout, "failing set").status();
+      context.vk.vkDestroyDescriptorPool(context.device, pool.value(), context.allocator);
+    }
+    detail::destroy(context, pipeline.value());
+    return status;
+  });
+  for (const auto& [what, attempt] : attempts) {
+    for (test::Failure kind : kAllFailures) {
+      INFO(what << ": " << name(kind));
+      CHECK(test::sweepFailures(kind, attempt) > 0);
+    }
+  }
+}
+
+TEST_CASE("HeadlessDevice::readImage and writeImage fail cleanly when their staging buffer cannot be made",
+          "[failures]") {
+  test::GpuTest gpu;
+  HeadlessDevice& device = test::device();
+  Result<test::SelfTestKernel> kernel = test::SelfTestKernel::create(test::context().state());
+  GLINT_REQUIRE_OK(kernel);
+  ImageRegion region;
+  region.image = kernel->image().image;
+  region.format = VK_FORMAT_R32_SFLOAT;
+  region.width = test::SelfTestKernel::kWidth;
+  region.height = test::SelfTestKernel::kHeight;
+  std::vector<float> texels(size_t(region.width) * region.height);
+  for (size_t i = 0; i < texels.size(); ++i) texels[i] = float(i);
+  GLINT_REQUIRE_OK(device.writeImage(region, std::as_bytes(std::span(texels)), kTransferSource));
+  region.state = kTransferSource;
+  for (test::Failure kind : kAllFailures) {
+    INFO(name(kind));
+    CHECK(test::sweepFailures(kind, [&] {
+            return device.writeImage(region, std::as_bytes(std::span(texels)), kTransferSource);
+          }) > 0);
+    CHECK(test::sweepFailures(kind, [&] { return device.readImage(region).status(); }) > 0);
+  }
+  // After all those failures the image still holds what was written.
+  Result<std::vector<std::byte>> bytes = device.readImage(region);
+  GLINT_REQUIRE_OK(bytes);
+  REQUIRE(bytes->size() == texels.size() * sizeof(float));
+  CHECK(std::memcmp(bytes->data(), texels.data(), bytes->size()) == 0);
+}
