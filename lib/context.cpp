@@ -203,6 +203,10 @@ Result<Context> Context::create(const ContextDesc& desc) {
   state->messageUserData = desc.messageUserData;
   state->vk.vkGetPhysicalDeviceProperties(desc.physicalDevice, &state->properties);
   state->vk.vkGetPhysicalDeviceMemoryProperties(desc.physicalDevice, &state->memoryProperties);
+  VkPhysicalDeviceVulkan13Properties properties13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_PROPERTIES};
+  VkPhysicalDeviceProperties2 properties2{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_PROPERTIES_2, &properties13};
+  state->vk.vkGetPhysicalDeviceProperties2(desc.physicalDevice, &properties2);
+  state->maxBufferSize = properties13.maxBufferSize;
   return Context(std::move(state));
 }
 

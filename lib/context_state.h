@@ -21,6 +21,7 @@ struct ContextState {
   void* messageUserData = nullptr;
   VkPhysicalDeviceProperties properties{};
   VkPhysicalDeviceMemoryProperties memoryProperties{};
+  VkDeviceSize maxBufferSize = 0;  // VkPhysicalDeviceVulkan13Properties (maintenance4)
 
   void message(MessageSeverity severity, const std::string& text) const {
     if (messageCallback != nullptr) messageCallback(severity, text.c_str(), messageUserData);

@@ -1,5 +1,6 @@
 #include "resources.h"
 
+#include <algorithm>
 #include <bit>
 #include <string>
 
@@ -10,9 +11,15 @@ namespace {
 Result<VkDeviceMemory> allocate(const ContextState& context, const VkMemoryRequirements& requirements,
                                 VkMemoryPropertyFlags wanted, const char* name) {
   const VkPhysicalDeviceMemoryProperties& memory = context.memoryProperties;
+  VkDeviceSize largestHeap = 0;  // of the memory types that fit
   for (uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
     if (!(requirements.memoryTypeBits & (1u << i))) continue;
     if ((memory.memoryTypes[i].propertyFlags & wanted) != wanted) continue;
+    // Asking for more than the heap holds is invalid usage (VUID-vkAllocateMemory-pAllocateInfo-01713),
+    // not an allocation that fails, so it is refused here.
+    const VkDeviceSize heap = memory.memoryHeaps[memory.memoryTypes[i].heapIndex].size;
+    largestHeap = std::max(largestHeap, heap);
+    if (requirements.size > heap) continue;
     VkMemoryAllocateInfo info{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
     info.allocationSize = requirements.size;
     info.memoryTypeIndex = i;
@@ -23,12 +30,49 @@ Result<VkDeviceMemory> allocate(const ContextState& context, const VkMemoryRequi
                                         " bytes for " + name + ")");
     return handle;
   }
+  if (largestHeap > 0)
+    return Status::error(ErrorCode::outOfMemory, std::string(name) + " needs " + std::to_string(requirements.size) +
+                                                     " bytes of device memory, more than its largest heap holds (" +
+                                                     std::to_string(largestHeap) + " bytes)");
   return Status::error(ErrorCode::outOfMemory, std::string("no memory type fits ") + name);
+}
+
+Status invalid(const std::string& text) { return Status::error(ErrorCode::invalidArgument, text); }
+
+// What vkCreateImage would reject as invalid usage, refused first with the field that is wrong.
+Status checkImage(const ContextState& context, const ImageDesc& desc) {
+  const std::string name = std::string("image '") + desc.name + "'";
+  if (desc.width == 0 || desc.height == 0 || desc.mipLevels == 0 || desc.arrayLayers == 0)
+    return invalid(name + ": width, height, mipLevels and arrayLayers must not be 0 (" + std::to_string(desc.width) +
+                   " x " + std::to_string(desc.height) + ", " + std::to_string(desc.mipLevels) + " levels, " +
+                   std::to_string(desc.arrayLayers) + " layers)");
+  VkImageFormatProperties supported{};
+  const VkResult result = context.vk.vkGetPhysicalDeviceImageFormatProperties(
+      context.physicalDevice, desc.format, VK_IMAGE_TYPE_2D, VK_IMAGE_TILING_OPTIMAL, desc.usage, 0, &supported);
+  if (result == VK_ERROR_FORMAT_NOT_SUPPORTED)
+    return Status::error(ErrorCode::unsupportedFormat, name + ": format " + std::to_string(desc.format) +
+                                                           " does not support usage " + std::to_string(desc.usage) +
+                                                           " on this device");
+  if (result != VK_SUCCESS) return Status::vulkan(result, "vkGetPhysicalDeviceImageFormatProperties(" + name + ")");
+  const uint32_t largest = context.properties.limits.maxImageDimension2D;
+  if (desc.width > largest || desc.height > largest || desc.width > supported.maxExtent.width ||
+      desc.height > supported.maxExtent.height)
+    return invalid(name + ": " + std::to_string(desc.width) + " x " + std::to_string(desc.height) +
+                   " is larger than the device allows (" + std::to_string(std::min(largest, supported.maxExtent.width)) +
+                   " x " + std::to_string(std::min(largest, supported.maxExtent.height)) + ")");
+  if (desc.mipLevels > mipCount(desc.width, desc.height) || desc.mipLevels > supported.maxMipLevels)
+    return invalid(name + ": " + std::to_string(desc.mipLevels) + " mip levels, more than a " +
+                   std::to_string(desc.width) + " x " + std::to_string(desc.height) + " image has");
+  if (desc.arrayLayers > supported.maxArrayLayers)
+    return invalid(name + ": " + std::to_string(desc.arrayLayers) + " array layers, more than the device allows (" +
+                   std::to_string(supported.maxArrayLayers) + ")");
+  return {};
 }
 
 }  // namespace
 
 Result<GpuImage> createImage(const ContextState& context, const ImageDesc& desc) {
+  if (Status status = checkImage(context, desc); !status) return status;
   GpuImage out;
   out.format = desc.format;
   out.width = desc.width;
@@ -100,6 +144,10 @@ void destroy(const ContextState& context, GpuImage& image) {
 
 Result<GpuBuffer> createBuffer(const ContextState& context, VkDeviceSize size, VkBufferUsageFlags usage,
                                MemoryUse use, const char* name) {
+  if (size == 0) return invalid(std::string("buffer '") + name + "': size 0");
+  if (size > context.maxBufferSize)
+    return invalid(std::string("buffer '") + name + "': " + std::to_string(size) +
+                   " bytes, more than the device's maxBufferSize (" + std::to_string(context.maxBufferSize) + ")");
   GpuBuffer out;
   out.size = size;
   VkBufferCreateInfo info{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};

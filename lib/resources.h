@@ -29,7 +29,10 @@ struct GpuImage {
   VkDeviceSize memorySize = 0;
 };
 
-// Device-local image with a view over all of it. On failure nothing is left allocated.
+// Device-local image with a view over all of it. Refuses, before creating anything, what Vulkan would
+// not accept: a zero size, a format without that usage, a size, level or layer count beyond the device's
+// limits (invalidArgument or unsupportedFormat), and memory larger than its heap (outOfMemory). On
+// failure nothing is left allocated.
 Result<GpuImage> createImage(const ContextState& context, const ImageDesc& desc);
 // A view of one mip level (and all layers) of `image`, for binding one level as a storage image.
 Result<VkImageView> createMipView(const ContextState& context, const GpuImage& image, uint32_t mip,
@@ -45,6 +48,8 @@ struct GpuBuffer {
 
 enum class MemoryUse { deviceLocal, hostVisible };
 
+// Refuses a size of 0 or beyond maxBufferSize (invalidArgument) and memory larger than its heap
+// (outOfMemory) before creating anything. On failure nothing is left allocated.
 Result<GpuBuffer> createBuffer(const ContextState& context, VkDeviceSize size, VkBufferUsageFlags usage,
                                MemoryUse use, const char* name);
 void destroy(const ContextState& context, GpuBuffer& buffer);

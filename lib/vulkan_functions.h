@@ -9,6 +9,7 @@ namespace glint::detail {
 // Functions of the physical device, loaded with vkGetInstanceProcAddr(instance, ...).
 #define GLINT_INSTANCE_FUNCTIONS(X)             \
   X(vkGetPhysicalDeviceProperties)              \
+  X(vkGetPhysicalDeviceProperties2)             \
   X(vkGetPhysicalDeviceFeatures2)               \
   X(vkGetPhysicalDeviceMemoryProperties)        \
   X(vkGetPhysicalDeviceFormatProperties)        \

@@ -138,3 +138,41 @@ TEST_CASE("HeadlessDevice::readImage and writeImage fail cleanly when their stag
   REQUIRE(bytes->size() == texels.size() * sizeof(float));
   CHECK(std::memcmp(bytes->data(), texels.data(), bytes->size()) == 0);
 }
+
+TEST_CASE("a device memory request larger than its heap is refused before Vulkan sees it", "[failures]") {
+  test::GpuTest gpu;
+  const detail::ContextState& context = test::context().state();
+  const test::LedgerSnapshot before = test::ledger().snapshot();
+  VkDeviceSize largestHeap = 0;
+  for (uint32_t i = 0; i < context.memoryProperties.memoryHeapCount; ++i)
+    largestHeap = std::max(largestHeap, context.memoryProperties.memoryHeaps[i].size);
+  INFO("largest heap: " << largestHeap << " bytes");
+
+  SECTION("a buffer") {
+    Result<detail::GpuBuffer> buffer = detail::createBuffer(context, largestHeap + 4096, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                                            detail::MemoryUse::deviceLocal, "huge buffer");
+    if (buffer) detail::destroy(context, buffer.value());
+    REQUIRE_FALSE(buffer.ok());
+    INFO(buffer.message());
+    CHECK(buffer.status().code() == ErrorCode::outOfMemory);
+    CHECK(buffer.message().find("huge buffer") != std::string::npos);
+    CHECK(buffer.message().find(std::to_string(largestHeap)) != std::string::npos);
+  }
+  SECTION("an image") {
+    detail::ImageDesc desc;
+    desc.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    desc.width = 8192;
+    desc.height = 8192;
+    desc.arrayLayers = uint32_t(largestHeap / (VkDeviceSize(8192) * 8192 * 16)) + 1;
+    desc.usage = VK_IMAGE_USAGE_STORAGE_BIT;
+    desc.viewType = VK_IMAGE_VIEW_TYPE_2D_ARRAY;
+    desc.name = "huge image";
+    Result<detail::GpuImage> image = detail::createImage(context, desc);
+    if (image) detail::destroy(context, image.value());
+    REQUIRE_FALSE(image.ok());
+    INFO(image.message());
+    CHECK(image.status().code() == ErrorCode::outOfMemory);
+    CHECK(image.message().find("huge image") != std::string::npos);
+  }
+  CHECK(test::ledger().snapshot() == before);
+}
