@@ -176,3 +176,44 @@ TEST_CASE("a device memory request larger than its heap is refused before Vulkan
   }
   CHECK(test::ledger().snapshot() == before);
 }
+
+TEST_CASE("an image or buffer Vulkan would reject is refused with the reason, before anything is created",
+          "[failures]") {
+  test::GpuTest gpu;
+  const detail::ContextState& context = test::context().state();
+  const test::LedgerSnapshot before = test::ledger().snapshot();
+  auto refused = [&](detail::ImageDesc desc, ErrorCode code, const char* fragment) {
+    desc.name = "checked image";
+    Result<detail::GpuImage> image = detail::createImage(context, desc);
+    if (image) detail::destroy(context, image.value());
+    REQUIRE_FALSE(image.ok());
+    INFO(image.message());
+    CHECK(image.status().code() == code);
+    CHECK(image.message().find("checked image") != std::string::npos);
+    CHECK(image.message().find(fragment) != std::string::npos);
+  };
+  detail::ImageDesc good;
+  good.format = VK_FORMAT_R16G16B16A16_SFLOAT;
+  good.width = 64;
+  good.height = 32;
+  good.usage = VK_IMAGE_USAGE_STORAGE_BIT;
+
+  detail::ImageDesc desc = good;
+  desc.height = 0;
+  refused(desc, ErrorCode::invalidArgument, "64 x 0");
+  desc = good;
+  desc.width = context.properties.limits.maxImageDimension2D + 1;
+  refused(desc, ErrorCode::invalidArgument, std::to_string(desc.width).c_str());
+  desc = good;
+  desc.mipLevels = 8;  // a 64 x 32 image has 7
+  refused(desc, ErrorCode::invalidArgument, "8 mip levels");
+  desc = good;
+  desc.format = VK_FORMAT_R8G8B8A8_SRGB;  // sRGB formats have no storage usage
+  refused(desc, ErrorCode::unsupportedFormat, "usage");
+
+  Result<detail::GpuBuffer> empty =
+      detail::createBuffer(context, 0, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, detail::MemoryUse::deviceLocal, "empty buffer");
+  CHECK(empty.status().code() == ErrorCode::invalidArgument);
+  CHECK(empty.message().find("empty buffer") != std::string::npos);
+  CHECK(test::ledger().snapshot() == before);
+}
