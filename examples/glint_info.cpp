@@ -2,21 +2,20 @@
 #include <glint/context.h>
 #include <glint/headless.h>
 
-#include <CLI/CLI.hpp>
-
 #include <cstdio>
+#include <iostream>
+
+#include "glint_info_options.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"Shows the device glint's headless tools use and what glint needs of a device."};
-  std::string device;
-  bool validation = false;
-  app.add_option("--device", device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  app.add_flag("--validate", validation, "enable the Khronos validation layer");
-  CLI11_PARSE(app, argc, argv);
+  glint::tools::InfoOptions options;
+  const glint::tools::ParseOutcome parsed =
+      glint::tools::parseInfoArguments({argv + 1, argv + argc}, options, std::cout, std::cerr);
+  if (!parsed.run) return parsed.exitCode;
 
   glint::HeadlessDesc desc;
-  desc.device = device;
-  desc.validation = validation;
+  desc.device = options.device;
+  desc.validation = options.validation;
   glint::Result<glint::HeadlessDevice> created = glint::HeadlessDevice::create(desc);
   if (!created) {
     std::fprintf(stderr, "glint-info: %s\n", created.message().c_str());

@@ -1,0 +1,40 @@
+// Command-line parsing shared by glint's tools, so that the conventions live in one place (--help
+// answers, bad input is one line on stderr and a non-zero exit) and so that a fuzz target can parse a
+// tool's arguments exactly as the tool does (tests/fuzz/fuzz_tool_arguments.cpp).
+//
+// A tool puts its options in a header beside it (glint_info_options.h is the pattern):
+//   struct XOptions {...};
+//   ParseOutcome parseXArguments(const std::vector<std::string>& arguments, XOptions& options,
+//                                std::ostream& out, std::ostream& err);
+// builds its CLI::App there, calls parseCommandLine, and main() only runs what the options say.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace glint::tools {
+
+// Parses `arguments` (the command line after the program name) with `app`, whose name is the tool's.
+// --help prints the help to `out`; bad input prints one line to `err`, "<tool>: <what is wrong> (see
+// --help)". Throws nothing for bad input (only a tool's own bug, a CLI::ConstructionError, escapes).
+inline ParseOutcome parseCommandLine(CLI::App& app, const std::vector<std::string>& arguments, std::ostream& out,
+                                     std::ostream& err) {
+  std::vector<std::string> reversed(arguments.rbegin(), arguments.rend());  // CLI11 takes the last one first
+  try {
+    app.parse(std::move(reversed));
+  } catch (const CLI::ParseError& error) {
+    if (error.get_exit_code() == 0) {  // --help
+      app.exit(error, out, err);
+      return {false, 0};
+    }
+    err << app.get_name() << ": " << error.what() << " (see --help)\n";
+    return {false, error.get_exit_code()};
+  }
+  return {true, 0};
+}
+
+}  // namespace glint::tools
