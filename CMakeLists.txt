@@ -7,6 +7,7 @@ option(GLINT_BUILD_EXAMPLES "Build glint's examples and command-line tools" ${GL
 option(GLINT_INSTALL "Generate glint's install rules" ${GLINT_TOP_LEVEL})
 option(GLINT_BUILD_IO "Build glint::io (OpenImageIO image files)" ON)
 option(GLINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(GLINT_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang, with GLINT_SANITIZE)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
@@ -17,6 +18,14 @@ endif()
 if(GLINT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(GLINT_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT GLINT_SANITIZE OR NOT GLINT_BUILD_TESTS)
+    message(FATAL_ERROR "GLINT_BUILD_FUZZERS needs clang (libFuzzer), GLINT_SANITIZE and GLINT_BUILD_TESTS: use the fuzz preset")
+  endif()
+  # Coverage for libFuzzer in everything built here; the fuzz targets themselves link -fsanitize=fuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # Vulkan headers only: the library never links the loader. glslangValidator and spirv-val compile

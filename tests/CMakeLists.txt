@@ -263,3 +263,6 @@ if(GLINT_SANITIZE)
                          ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
   endforeach()
 endif()
+
+# Fuzz targets, their replays (in every build) and their seed corpora: tests/fuzz/README.md.
+add_subdirectory(fuzz)

@@ -1,0 +1,68 @@
+# Fuzz targets (see README.md). Each target is a LLVMFuzzerTestOneInput in one .cpp, built twice:
+# - always, with replay_main.cpp, as glint-fuzz-replay-<target>: the test fuzz.<target>.replay runs it on
+#   regressions/<target>/ (every input that once made a fuzzer fail) and corpus/<target>/ (the seeds);
+# - with GLINT_BUILD_FUZZERS (the fuzz preset: clang, -fsanitize=fuzzer,address,undefined), as
+#   glint-fuzz-<target>: the test fuzz.<target> (label fuzz) fuzzes it for GLINT_FUZZ_SECONDS.
+#
+# glint_add_fuzz_target(<target> SOURCES <files> [LIBRARIES <targets>] [INCLUDE_DIRECTORIES <dirs>]
+#                       [COMPILE_OPTIONS <options>])
+set(GLINT_FUZZ_SECONDS 20 CACHE STRING "How long each fuzz.<target> test fuzzes, in seconds")
+if(GLINT_BUILD_FUZZERS)
+  add_custom_target(glint-fuzzers)
+endif()
+
+function(glint_add_fuzz_target target)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBRARIES;INCLUDE_DIRECTORIES;COMPILE_OPTIONS")
+  set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
+  set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
+  set(environment ${GLINT_TEST_ENVIRONMENT} ${GLINT_SANITIZER_ENVIRONMENT})
+
+  set(replay glint-fuzz-replay-${target})
+  add_executable(${replay} replay_main.cpp ${arg_SOURCES})
+  target_link_libraries(${replay} PRIVATE ${arg_LIBRARIES})
+  target_include_directories(${replay} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${arg_INCLUDE_DIRECTORIES})
+  target_compile_options(${replay} PRIVATE -Wall -Wextra ${arg_COMPILE_OPTIONS})
+  target_compile_features(${replay} PRIVATE cxx_std_20)
+  glint_sanitizer_support(${replay})
+  add_test(NAME fuzz.${target}.replay COMMAND ${replay} ${regressions} ${corpus})
+  set_tests_properties(fuzz.${target}.replay PROPERTIES LABELS fuzz-replay ENVIRONMENT "${environment}")
+
+  if(GLINT_BUILD_FUZZERS)
+    set(fuzzer glint-fuzz-${target})
+    add_executable(${fuzzer} ${arg_SOURCES})
+    target_link_libraries(${fuzzer} PRIVATE ${arg_LIBRARIES})
+    target_include_directories(${fuzzer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${arg_INCLUDE_DIRECTORIES})
+    target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer -Wall -Wextra ${arg_COMPILE_OPTIONS})
+    target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
+    target_compile_features(${fuzzer} PRIVATE cxx_std_20)
+    glint_sanitizer_support(${fuzzer})
+    add_dependencies(glint-fuzzers ${fuzzer})
+    add_test(NAME fuzz.${target}
+      COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${fuzzer}> -DTARGET=${target} -DSECONDS=${GLINT_FUZZ_SECONDS}
+              -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${target} -DCORPUS=${corpus} -DREGRESSIONS=${regressions}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
+    math(EXPR timeout "${GLINT_FUZZ_SECONDS} * 3 + 60")
+    set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz ENVIRONMENT "${environment}" TIMEOUT ${timeout})
+  endif()
+endfunction()
+
+# Description validation: the template for the description fuzzers (WaveSimDesc, the LUT and mip descriptions).
+glint_add_fuzz_target(grid_mesh SOURCES fuzz_grid_mesh.cpp LIBRARIES glint::glint
+                      COMPILE_OPTIONS -fno-exceptions -fno-rtti)
+
+if(TARGET glint::io)
+  glint_add_fuzz_target(image_files SOURCES fuzz_image_files.cpp LIBRARIES glint::io PkgConfig::OpenImageIO)
+endif()
+
+if(GLINT_BUILD_EXAMPLES)
+  find_package(CLI11 CONFIG REQUIRED)
+  glint_add_fuzz_target(tool_arguments SOURCES fuzz_tool_arguments.cpp LIBRARIES CLI11::CLI11
+                        INCLUDE_DIRECTORIES ${PROJECT_SOURCE_DIR}/examples)
+endif()
+
+# Writes the seed corpora (small real files made with glint::io, and argument lists):
+#   glint-fuzz-make-seeds tests/fuzz/corpus
+if(GLINT_BUILD_FUZZERS AND TARGET glint::io)
+  add_executable(glint-fuzz-make-seeds make_seeds.cpp)
+  target_link_libraries(glint-fuzz-make-seeds PRIVATE glint::io)
+endif()

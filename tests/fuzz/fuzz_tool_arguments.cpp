@@ -1,0 +1,71 @@
+// Fuzz target: the command lines of glint's tools, parsed exactly as each tool parses them (its
+// parse<Tool>Arguments, examples/<tool>_options.h). Whatever the arguments, parsing must not crash or
+// throw, and must end in one of three ways: run (nothing printed), --help (the help on stdout, exit 0),
+// or bad input (exactly one line on stderr that starts with the tool's name, a non-zero exit).
+// Input: one byte that picks the tool, then its arguments separated by '\0'.
+//
+// A new tool plugs in with one line in kTools: {"glint-wave", &parse<glint::tools::WaveOptions,
+// glint::tools::parseWaveArguments>}, and its options header included below.
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fuzz_input.h"
+#include "glint_info_options.h"
+
+namespace {
+
+using glint::tools::ParseOutcome;
+
+using ParseFunction = ParseOutcome (*)(const std::vector<std::string>&, std::ostream&, std::ostream&);
+
+template <class Options, ParseOutcome (*parseArguments)(const std::vector<std::string>&, Options&, std::ostream&,
+                                                        std::ostream&)>
+ParseOutcome parse(const std::vector<std::string>& arguments, std::ostream& out, std::ostream& err) {
+  Options options;
+  return parseArguments(arguments, options, out, err);
+}
+
+struct Tool {
+  const char* name;
+  ParseFunction parse;
+};
+
+const Tool kTools[] = {
+    {"glint-info", &parse<glint::tools::InfoOptions, glint::tools::parseInfoArguments>},
+};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  glint::fuzz::FuzzInput input(data, size);
+  const Tool& tool = input.pick(kTools);
+  std::vector<std::string> arguments;
+  const std::span<const uint8_t> rest = input.takeRest();
+  std::string current;
+  for (uint8_t byte : rest) {
+    if (byte == 0) {
+      arguments.push_back(current);
+      current.clear();
+    } else {
+      current.push_back(char(byte));
+    }
+  }
+  if (!current.empty() || !rest.empty()) arguments.push_back(current);
+
+  std::ostringstream out, err;
+  const ParseOutcome outcome = tool.parse(arguments, out, err);
+  const std::string error = err.str();
+  if (outcome.run) {
+    GLINT_FUZZ_CHECK(outcome.exitCode == 0 && error.empty(), "%s: runs, yet printed '%s'", tool.name, error.c_str());
+  } else if (outcome.exitCode == 0) {
+    GLINT_FUZZ_CHECK(!out.str().empty() && error.empty(), "%s: exit 0 without running, but no help", tool.name);
+  } else {
+    GLINT_FUZZ_CHECK(out.str().empty(), "%s: bad input also printed to stdout", tool.name);
+    GLINT_FUZZ_CHECK(error.size() > 1 && error.back() == '\n' && error.find('\n') == error.size() - 1,
+                     "%s: bad input must print exactly one line, printed '%s'", tool.name, error.c_str());
+    GLINT_FUZZ_CHECK(error.rfind(std::string(tool.name) + ": ", 0) == 0, "%s: the line does not start with the tool: '%s'",
+                     tool.name, error.c_str());
+  }
+  return 0;
+}
