@@ -18,6 +18,34 @@
 
 namespace glint::tools {
 
+// `text` on one line, whatever it quotes: control characters (a newline in an argument, say) as \n,
+// \r, \t or \xNN, so that an error stays one line and cannot move a terminal's cursor.
+inline std::string oneLine(const std::string& text) {
+  std::string line;
+  for (unsigned char c : text) {
+    if (c == '\n') {
+      line += "\\n";
+    } else if (c == '\r') {
+      line += "\\r";
+    } else if (c == '\t') {
+      line += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      const char* digits = "0123456789abcdef";
+      line += "\\x";
+      line += digits[c >> 4];
+      line += digits[c & 15];
+    } else {
+      line += char(c);
+    }
+  }
+  return line;
+}
+
+struct ParseOutcome {
+  bool run = false;  // the arguments are good: run the tool
+  int exitCode = 0;  // when !run, exit with this: 0 after --help, non-zero after bad input
+};
+
 // Parses `arguments` (the command line after the program name) with `app`, whose name is the tool's.
 // --help prints the help to `out`; bad input prints one line to `err`, "<tool>: <what is wrong> (see
 // --help)". Throws nothing for bad input (only a tool's own bug, a CLI::ConstructionError, escapes).
@@ -31,7 +59,7 @@ inline ParseOutcome parseCommandLine(CLI::App& app, const std::vector<std::strin
       app.exit(error, out, err);
       return {false, 0};
     }
-    err << app.get_name() << ": " << error.what() << " (see --help)\n";
+    err << app.get_name() << ": " << oneLine(error.what()) << " (see --help)\n";
     return {false, error.get_exit_code()};
   }
   return {true, 0};
