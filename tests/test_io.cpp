@@ -1,5 +1,7 @@
 #include <glint/io.h>
 
+#include <OpenImageIO/imageio.h>
+
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -106,4 +108,100 @@ TEST_CASE("a failed write leaves no file behind", "[io][errors]") {
   Status wrongSize = io::writeImage(kOutput + "inconsistent.exr", inconsistent);
   CHECK(wrongSize.code() == ErrorCode::invalidArgument);
   CHECK_FALSE(std::filesystem::exists(kOutput + "inconsistent.exr"));
+}
+
+namespace {
+
+// A PNG of `width` x `height` RGBA that claims that size in its header but holds only the first bytes of
+// its pixels: what a truncated download or a corrupt header looks like.
+std::string truncatedPng(uint32_t width, uint32_t height) {
+  auto crc = [](const std::string& bytes) {
+    uint32_t value = 0xffffffffu;
+    for (unsigned char byte : bytes) {
+      value ^= byte;
+      for (int bit = 0; bit < 8; ++bit) value = (value >> 1) ^ (0xedb88320u & (0u - (value & 1u)));
+    }
+    return ~value;
+  };
+  auto bigEndian = [](uint32_t value) {
+    return std::string{char(value >> 24), char(value >> 16), char(value >> 8), char(value)};
+  };
+  auto chunk = [&](const std::string& type, const std::string& data) {
+    return bigEndian(uint32_t(data.size())) + type + data + bigEndian(crc(type + data));
+  };
+  const std::string header = bigEndian(width) + bigEndian(height) + std::string{8, 6, 0, 0, 0};  // 8-bit RGBA
+  // The start of a zlib stream (no compression) that stops long before the pixels do.
+  const std::string pixels = std::string{0x78, 0x01, 0x00, 0x00, 0x40, char(0xff), char(0xbf)} + std::string(64, '\0');
+  return std::string("\x89PNG\r\n\x1a\n", 8) + chunk("IHDR", header) + chunk("IDAT", pixels);
+}
+
+// The most resident memory the process has had (VmHWM), in bytes.
+int64_t peakResidentBytes() {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stoll(line.substr(6)) * 1024;
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("a small file that claims a huge image is refused without allocating it", "[io][errors]") {
+  // Regression (found while fuzzing glint::io): readImage allocated width * height * channels floats as
+  // soon as it had read the header, so a 62-byte PNG claiming 32768 x 32768 RGBA took 16 GiB (all of it
+  // zero-filled, two minutes here; std::bad_alloc, which ends a tool, under a memory limit).
+
+  // Memory follows the pixels the file really holds, not what its header says: 8192 x 8192 RGBA would
+  // be 1 GiB of floats. First, so that the peak is this read's (and so that a regression stops here,
+  // before the next read could take 16 GiB).
+  writeBytes(kOutput + "claims_8192.png", truncatedPng(8192, 8192));
+  const int64_t peakBefore = peakResidentBytes();
+  Result<io::FloatImage> large = io::readImage(kOutput + "claims_8192.png");
+  const int64_t peakGrowth = peakResidentBytes() - peakBefore;
+  CHECK_FALSE(large.ok());
+  CHECK(large.status().code() == ErrorCode::invalidFile);
+  INFO(large.message());
+  INFO("peak resident memory grew by " << peakGrowth << " bytes");
+  REQUIRE(peakGrowth < (256 << 20));
+
+  // Beyond the size limit, refused from the header alone.
+  writeBytes(kOutput + "claims_32768.png", truncatedPng(32768, 32768));
+  Result<io::FloatImage> huge = io::readImage(kOutput + "claims_32768.png");
+  REQUIRE_FALSE(huge.ok());
+  INFO(huge.message());
+  CHECK(huge.status().code() == ErrorCode::invalidFile);
+  CHECK(huge.message().find("32768 x 32768") != std::string::npos);
+}
+
+TEST_CASE("tiled files read the same as scanline files, across band boundaries", "[io]") {
+  // readImage decodes a band of rows (of tiles) at a time: an image taller than a band, in tiles whose
+  // height does not divide it, checks that the bands meet exactly.
+  io::FloatImage image{1500, 1501, 4, {}};
+  image.pixels.resize(size_t(image.width) * image.height * image.channels);
+  for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = float(i % 65521) * 0.25f;
+  for (const char* extension : {".exr", ".tif"}) {
+    INFO(extension);
+    const std::string path = kOutput + "tiled" + extension;
+    OIIO::ImageSpec spec(int(image.width), int(image.height), int(image.channels), OIIO::TypeDesc::FLOAT);
+    spec.tile_width = 64;
+    spec.tile_height = 48;
+    auto out = OIIO::ImageOutput::create(path);
+    REQUIRE(out);
+    REQUIRE(out->open(path, spec));
+    REQUIRE(out->write_image(OIIO::TypeDesc::FLOAT, image.pixels.data()));
+    REQUIRE(out->close());
+    Result<io::FloatImage> read = io::readImage(path);
+    INFO(read.message());
+    REQUIRE(read.ok());
+    CHECK(read->width == image.width);
+    CHECK(read->height == image.height);
+    CHECK(read->pixels == image.pixels);
+  }
+  // And a scanline file of the same size.
+  const Status written = io::writeImage(kOutput + "scanlines.exr", image);
+  INFO(written.message());
+  REQUIRE(written.ok());
+  Result<io::FloatImage> read = io::readImage(kOutput + "scanlines.exr");
+  REQUIRE(read.ok());
+  CHECK(read->pixels == image.pixels);
 }

@@ -29,9 +29,14 @@ struct FloatImage {
 
 // The largest width or height readImage accepts, so that a corrupt header cannot ask for terabytes.
 inline constexpr uint32_t kMaxImageDimension = 32768;
+// The most values (width * height * channels) one image may hold: 4 GiB of floats, 16384 x 16384 RGBA.
+// readSubimages applies it to the sum over the subimages.
+inline constexpr uint64_t kMaxImageValues = uint64_t(1) << 30;
 
 // Reads the first subimage of any file OpenImageIO reads (PNG, TGA, JPEG, TIFF, EXR, ...). Errors name the
-// file and the problem: missing, unreadable, truncated or corrupt, zero or absurd size.
+// file and the problem: missing, unreadable, truncated or corrupt, zero or absurd size. Pixels are decoded
+// a band of rows at a time, so a small file whose header claims a large image costs no more memory than
+// the pixels it really holds.
 Result<FloatImage> readImage(const std::string& path);
 
 // Writes one image; the format follows the extension. EXR and TIFF get 32-bit float channels, other

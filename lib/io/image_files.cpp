@@ -2,7 +2,9 @@
 
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <new>
 
@@ -22,7 +24,7 @@ std::string lastError(const OIIO::ImageInput* in) {
   return text.empty() ? "unknown OpenImageIO error" : text;
 }
 
-Status checkSpec(const OIIO::ImageSpec& spec, const std::string& path) {
+Status checkSpec(const OIIO::ImageSpec& spec, const std::string& path, uint64_t budget) {
   if (spec.width <= 0 || spec.height <= 0)
     return fileError(ErrorCode::invalidFile, path,
                      "zero size (" + std::to_string(spec.width) + " x " + std::to_string(spec.height) + ")");
@@ -33,6 +35,12 @@ Status checkSpec(const OIIO::ImageSpec& spec, const std::string& path) {
                          " per side, 2D only)");
   if (spec.nchannels <= 0 || spec.nchannels > 16)
     return fileError(ErrorCode::invalidFile, path, std::to_string(spec.nchannels) + " channels");
+  const uint64_t values = uint64_t(spec.width) * uint64_t(spec.height) * uint64_t(spec.nchannels);
+  if (values > budget)
+    return fileError(ErrorCode::invalidFile, path,
+                     std::to_string(spec.width) + " x " + std::to_string(spec.height) + " with " +
+                         std::to_string(spec.nchannels) + " channels is larger than glint reads (" +
+                         std::to_string(kMaxImageValues) + " values in all)");
   return {};
 }
 
@@ -43,17 +51,137 @@ namespace {
 using detail::fileError;
 using detail::lastError;
 
-Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& path) {
+// How much one band of rows may take while it is decoded: the buffer grows by a band at a time, only
+// after the band before it was read.
+constexpr size_t kBandBytes = size_t(8) << 20;
+
+// Reads the current subimage. `budget`: how many values it may still hold (kMaxImageValues less what
+// earlier subimages of the file took).
+Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& path, uint64_t budget) {
   const OIIO::ImageSpec& spec = in.spec();
-  if (Status status = detail::checkSpec(spec, path); !status) return status;
+  if (Status status = detail::checkSpec(spec, path, budget); !status) return status;
   FloatImage image;
   image.width = uint32_t(spec.width);
   image.height = uint32_t(spec.height);
   image.channels = uint32_t(spec.nchannels);
-  image.pixels.resize(size_t(image.width) * image.height * image.channels);
-  if (!in.read_image(in.current_subimage(), 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, image.pixels.data()))
-    return fileError(ErrorCode::invalidFile, path, "cannot read the pixels (truncated or corrupt?): " + lastError(&in));
+
+  // A header alone proves nothing about the pixels after it, so the buffer grows a band of rows (of
+  // tiles, for a tiled file) at a time, each read before the next is allocated.
+  const size_t rowValues = size_t(image.width) * image.channels;
+  const bool tiled = spec.tile_width > 0;
+  const int step = tiled ? std::max(1, spec.tile_height) : 1;
+  const size_t rowsPerBand = std::max<size_t>(1, kBandBytes / (rowValues * sizeof(float)));
+  const int bandRows = int(std::max<size_t>(1, rowsPerBand / size_t(step)) * size_t(step));
+  // Each band is read in the file's own format and converted here: asked for floats, OpenImageIO
+  // converts through a scratch buffer of 8 MiB per call, whatever the image's size. Files whose
+  // channels differ in format are left to OpenImageIO's conversion.
+  const bool oneFormat = spec.channelformats.empty();
+  const OIIO::TypeDesc readAs = oneFormat ? OIIO::TypeDesc(OIIO::TypeDesc::UNKNOWN) : OIIO::TypeDesc::FLOAT;
+  std::vector<unsigned char> native;
+  const int subimage = in.current_subimage();
+  for (int row = 0; row < spec.height; row += bandRows) {
+    const int rows = std::min(bandRows, spec.height - row);
+    const size_t bandValues = size_t(rows) * rowValues;
+    image.pixels.resize(size_t(row) * rowValues + bandValues);
+    float* band = image.pixels.data() + size_t(row) * rowValues;
+    void* target = band;
+    if (oneFormat) {
+      native.resize(bandValues * spec.format.size());
+      target = native.data();
+    }
+    const int ybegin = spec.y + row;
+    const bool read = tiled ? in.read_tiles(subimage, 0, spec.x, spec.x + spec.width, ybegin, ybegin + rows, spec.z,
+                                            spec.z + 1, 0, spec.nchannels, readAs, target)
+                            : in.read_scanlines(subimage, 0, ybegin, ybegin + rows, spec.z, 0, spec.nchannels, readAs,
+                                                target);
+    if (!read)
+      return fileError(ErrorCode::invalidFile, path,
+                       "cannot read the pixels (truncated or corrupt?): " + lastError(&in));
+    if (oneFormat && !OIIO::convert_pixel_values(spec.format, native.data(), OIIO::TypeDesc::FLOAT, band,
+                                                 int(bandValues)))
+      return fileError(ErrorCode::invalidFile, path,
+                       std::string("cannot convert pixels of type ") + spec.format.c_str() + " to float");
+  }
   return image;
+}
+
+
+}  // namespace
+
+namespace {
+
+// OpenEXR 3.1 allocates each header attribute at the size the file declares before it compares that
+// with the file (a string attribute is zero-filled, up to 2 GiB), and sizes its offset tables from the
+// data window and tile size in the header. So before OpenImageIO hands a file to OpenEXR, its headers
+// are walked here: every attribute must fit in what is left of the file, every data or display window
+// must be within kMaxImageDimension, and the offsets of a tiled part's tiles must fit in the file.
+// Found by the image_files fuzzer: a 1.5 KB file that made readSubimages take 2 GiB.
+Status checkExrHeaders(const std::string& path, uint64_t fileSize) {
+  std::ifstream file(path, std::ios::binary);
+  auto readBytes = [&](void* data, size_t size) { return bool(file.read(static_cast<char*>(data), std::streamsize(size))); };
+  auto readInt = [&](int32_t& value) {
+    unsigned char bytes[4];
+    if (!readBytes(bytes, 4)) return false;
+    value = int32_t(uint32_t(bytes[0]) | uint32_t(bytes[1]) << 8 | uint32_t(bytes[2]) << 16 | uint32_t(bytes[3]) << 24);
+    return true;
+  };
+  auto readName = [&](std::string& name) {  // null-terminated, at most 255 characters
+    name.clear();
+    for (char c; file.get(c);) {
+      if (c == '\0') return true;
+      if (name.size() == 255) return false;
+      name.push_back(c);
+    }
+    return false;
+  };
+  auto corrupt = [&](const std::string& problem) {
+    return fileError(ErrorCode::invalidFile, path, "corrupt OpenEXR header: " + problem);
+  };
+  int32_t magic = 0, version = 0;
+  if (!readInt(magic) || magic != 20000630) return {};  // not an OpenEXR file
+  if (!readInt(version)) return corrupt("no version");
+  const bool multipart = (version & 0x1000) != 0;
+  for (int part = 0;; ++part) {
+    int64_t width = 0, height = 0;
+    uint32_t tileWidth = 0, tileHeight = 0;
+    for (std::string name, type;;) {
+      if (!readName(name)) return corrupt("an attribute name runs past 255 characters or the end of the file");
+      if (name.empty()) break;
+      int32_t size = 0;
+      if (!readName(type) || !readInt(size)) return corrupt("attribute '" + name + "' is cut short");
+      const uint64_t left = fileSize - std::min<uint64_t>(fileSize, uint64_t(file.tellg()));
+      if (size < 0 || uint64_t(size) > left)
+        return corrupt("attribute '" + name + "' (" + type + ") claims " + std::to_string(size) + " bytes, but only " +
+                       std::to_string(left) + " are left in the file");
+      const std::streampos next = file.tellg() + std::streamoff(size);
+      if (type == "box2i" && size == 16 && (name == "dataWindow" || name == "displayWindow")) {
+        int32_t box[4];
+        for (int32_t& value : box)
+          if (!readInt(value)) return corrupt("attribute '" + name + "' is cut short");
+        const int64_t boxWidth = int64_t(box[2]) - box[0] + 1, boxHeight = int64_t(box[3]) - box[1] + 1;
+        if (boxWidth > int64_t(kMaxImageDimension) || boxHeight > int64_t(kMaxImageDimension))
+          return fileError(ErrorCode::invalidFile, path,
+                           "absurd size " + std::to_string(boxWidth) + " x " + std::to_string(boxHeight) + " (" +
+                               name + "; at most " + std::to_string(kMaxImageDimension) + " per side)");
+        if (name == "dataWindow") width = boxWidth, height = boxHeight;
+      } else if (type == "tiledesc" && size == 9) {
+        int32_t sizes[2];
+        if (!readInt(sizes[0]) || !readInt(sizes[1])) return corrupt("attribute '" + name + "' is cut short");
+        tileWidth = uint32_t(sizes[0]);
+        tileHeight = uint32_t(sizes[1]);
+        if (tileWidth == 0 || tileHeight == 0) return corrupt("tiles of size 0");
+      }
+      file.seekg(next);
+    }
+    if (tileWidth > 0 && width > 0 && height > 0) {
+      const uint64_t tiles = uint64_t((width + tileWidth - 1) / tileWidth) * uint64_t((height + tileHeight - 1) / tileHeight);
+      if (tiles > fileSize / 8)
+        return corrupt(std::to_string(tiles) + " tiles of " + std::to_string(tileWidth) + " x " +
+                       std::to_string(tileHeight) + " need more offsets than the file holds");
+    }
+    if (!multipart || file.peek() == 0 || !file) break;  // multi-part headers end with an empty one
+  }
+  return {};
 }
 
 }  // namespace
@@ -62,7 +190,11 @@ Result<std::unique_ptr<OIIO::ImageInput>> detail::openImage(const std::string& p
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return fileError(ErrorCode::ioError, path, "no such file");
   if (std::filesystem::is_directory(path, ec)) return fileError(ErrorCode::ioError, path, "is a directory");
-  if (std::filesystem::file_size(path, ec) == 0) return fileError(ErrorCode::invalidFile, path, "empty file");
+  const uint64_t fileSize = std::filesystem::file_size(path, ec);
+  if (ec) return fileError(ErrorCode::ioError, path, "cannot read its size: " + ec.message());
+  if (fileSize == 0) return fileError(ErrorCode::invalidFile, path, "empty file");
+  // Whatever its extension: OpenImageIO tries every reader on a file the one its name suggests refuses.
+  if (Status status = checkExrHeaders(path, fileSize); !status) return status;
   // Image files here are data (normals, roughness), not pictures: a fourth channel must come back as
   // stored, not multiplied into the other three as OpenImageIO does by default for PNG.
   OIIO::ImageSpec config;
@@ -119,7 +251,7 @@ Result<FloatImage> readImage(const std::string& path) {
   // A header may claim a size within the limits that memory still cannot hold.
   Result<FloatImage> image = fileError(ErrorCode::outOfMemory, path, "too large to read into memory");
   try {
-    image = readCurrentSubimage(*in.value(), path);
+    image = readCurrentSubimage(*in.value(), path, kMaxImageValues);
   } catch (const std::bad_alloc&) {
   }
   in.value()->close();
@@ -140,9 +272,11 @@ Result<std::vector<FloatImage>> readAllSubimages(const std::string& path) {
   auto in = detail::openImage(path);
   if (!in) return in.status();
   std::vector<FloatImage> images;
+  uint64_t budget = kMaxImageValues;
   for (int subimage = 0; in.value()->seek_subimage(subimage, 0); ++subimage) {
-    Result<FloatImage> image = readCurrentSubimage(*in.value(), path);
+    Result<FloatImage> image = readCurrentSubimage(*in.value(), path, budget);
     if (!image) return image.status();
+    budget -= image->pixels.size();
     images.push_back(std::move(image).value());
   }
   in.value()->close();
