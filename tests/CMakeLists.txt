@@ -266,3 +266,13 @@ endif()
 
 # Fuzz targets, their replays (in every build) and their seed corpora: tests/fuzz/README.md.
 add_subdirectory(fuzz)
+
+# The tools run as a user runs them (and so under the sanitizers in the sanitizer build).
+if(TARGET glint-info)
+  add_test(NAME tool.glint-info COMMAND glint-info --validate)
+  set_tests_properties(tool.glint-info PROPERTIES LABELS tools PASS_REGULAR_EXPRESSION "glint needs: Vulkan 1\\.3"
+                       ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
+  add_test(NAME tool.glint-info.bad-argument COMMAND glint-info --no-such-option)
+  set_tests_properties(tool.glint-info.bad-argument PROPERTIES LABELS tools WILL_FAIL TRUE
+                       ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
+endif()

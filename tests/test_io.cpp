@@ -176,7 +176,7 @@ TEST_CASE("a small file that claims a huge image is refused without allocating i
 TEST_CASE("tiled files read the same as scanline files, across band boundaries", "[io]") {
   // readImage decodes a band of rows (of tiles) at a time: an image taller than a band, in tiles whose
   // height does not divide it, checks that the bands meet exactly.
-  io::FloatImage image{1500, 1501, 4, {}};
+  io::FloatImage image{1000, 600, 4, {}};  // 9.6 MB: two bands of rows
   image.pixels.resize(size_t(image.width) * image.height * image.channels);
   for (size_t i = 0; i < image.pixels.size(); ++i) image.pixels[i] = float(i % 65521) * 0.25f;
   for (const char* extension : {".exr", ".tif"}) {
