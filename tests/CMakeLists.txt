@@ -26,6 +26,7 @@ add_executable(glint-tests
   resource_ledger.cpp
   test_resource_accounting.cpp
   test_failure_paths.cpp
+  test_threads.cpp
 )
 target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
