@@ -277,3 +277,8 @@ if(TARGET glint-info)
   set_tests_properties(tool.glint-info.bad-argument PROPERTIES LABELS tools WILL_FAIL TRUE
                        ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
 endif()
+
+# Soak tests: label soak, left out of the quick suite (test preset default) and run by `ctest --preset
+# soak` (CI: .ci/reliability). A Catch test tagged [.soak] is hidden from discovery and registered here:
+#   add_test(NAME soak.<what> COMMAND glint-tests "[soak]")
+#   set_tests_properties(soak.<what> PROPERTIES LABELS soak ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
