@@ -205,3 +205,22 @@ TEST_CASE("tiled files read the same as scanline files, across band boundaries",
   REQUIRE(read.ok());
   CHECK(read->pixels == image.pixels);
 }
+
+TEST_CASE("8-bit files read back as c / 255, whatever their format", "[io]") {
+  // OpenImageIO multiplies by 1 / 255, which can differ from c / 255 in the last bit.
+  io::FloatImage image{7, 3, 3, {}};
+  for (uint32_t i = 0; i < image.width * image.height * image.channels; ++i)
+    image.pixels.push_back(float((i * 37) % 256) / 255.0f);
+  for (const char* extension : {".png", ".tga"}) {
+    INFO(extension);
+    const std::string path = kOutput + "eight_bit" + extension;
+    const Status written = io::writeImage(path, image);
+    INFO(written.message());
+    REQUIRE(written.ok());
+    Result<io::FloatImage> read = io::readImage(path);
+    INFO(read.message());
+    REQUIRE(read.ok());
+    REQUIRE(read->pixels.size() == image.pixels.size());
+    for (size_t i = 0; i < image.pixels.size(); ++i) CHECK(read->pixels[i] == Approx(image.pixels[i]).epsilon(1e-6));
+  }
+}

@@ -1,7 +1,8 @@
 # cmake -DFUZZER= -DTARGET= -DSECONDS= -DWORK_DIR= -DCORPUS= -DREGRESSIONS= -P run_fuzzer.cmake
 # Fuzzes one target for SECONDS, starting from its seeds and regressions; new inputs go to
 # WORK_DIR/corpus (the build tree), never into the source tree. On a failure, says what to do with the
-# input libFuzzer kept.
+# input libFuzzer kept. An input that runs for 30 s counts as a hang: generous, because under the
+# sanitizers a corrupt EXR header can make OpenEXR allocate 2 GiB (2 s here), and CI machines are shared.
 file(REMOVE_RECURSE ${WORK_DIR}/artifacts)
 file(MAKE_DIRECTORY ${WORK_DIR}/corpus ${WORK_DIR}/artifacts)
 set(inputs ${WORK_DIR}/corpus ${CORPUS})
@@ -9,7 +10,7 @@ if(EXISTS ${REGRESSIONS})
   list(APPEND inputs ${REGRESSIONS})
 endif()
 execute_process(
-  COMMAND ${FUZZER} -max_total_time=${SECONDS} -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=10
+  COMMAND ${FUZZER} -max_total_time=${SECONDS} -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=30
           -print_final_stats=1 -artifact_prefix=${WORK_DIR}/artifacts/ ${inputs}
   RESULT_VARIABLE result)
 if(NOT result EQUAL 0)
