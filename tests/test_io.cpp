@@ -224,3 +224,53 @@ TEST_CASE("8-bit files read back as c / 255, whatever their format", "[io]") {
     for (size_t i = 0; i < image.pixels.size(); ++i) CHECK(read->pixels[i] == Approx(image.pixels[i]).epsilon(1e-6));
   }
 }
+
+namespace {
+
+// The start of an OpenEXR file: magic, version (with `flags`), then attributes given as name, type and
+// declared size, each followed by `value`.
+struct ExrAttribute {
+  std::string name, type;
+  int32_t size;
+  std::string value;
+};
+
+std::string exrHeader(uint32_t flags, const std::vector<ExrAttribute>& attributes) {
+  auto little = [](uint32_t value) {
+    return std::string{char(value), char(value >> 8), char(value >> 16), char(value >> 24)};
+  };
+  std::string bytes = little(20000630) + little(2 | flags);
+  for (const ExrAttribute& attribute : attributes)
+    bytes += attribute.name + '\0' + attribute.type + '\0' + little(uint32_t(attribute.size)) + attribute.value;
+  return bytes + '\0';
+}
+
+}  // namespace
+
+TEST_CASE("an OpenEXR header that claims more than the file holds is refused before OpenEXR allocates it",
+          "[io][errors]") {
+  // Regression (found by the image_files fuzzer): OpenEXR allocates an attribute at its declared size
+  // before reading it, so a 1.5 KB file with string attributes claiming 985 MB each made readSubimages
+  // take 2 GiB. The same holds for any extension: OpenImageIO falls back to every reader.
+  for (const char* extension : {".exr", ".png"}) {
+    INFO(extension);
+    const std::string path = kOutput + "exr_bomb" + extension;
+    writeBytes(path, exrHeader(0, {{"comments", "string", 1 << 30, "short"}}));
+    const int64_t peakBefore = peakResidentBytes();
+    Result<io::FloatImage> image = io::readImage(path);
+    REQUIRE_FALSE(image.ok());
+    INFO(image.message());
+    CHECK(image.status().code() == ErrorCode::invalidFile);
+    CHECK(image.message().find("'comments'") != std::string::npos);
+    CHECK(peakResidentBytes() - peakBefore < (64 << 20));
+  }
+  // A data window past the size limit, which would size OpenEXR's offset tables.
+  std::string window;
+  for (int32_t value : {0, 0, 99999, 9})
+    window += std::string{char(value), char(value >> 8), char(value >> 16), char(value >> 24)};
+  writeBytes(kOutput + "exr_wide.exr", exrHeader(0, {{"dataWindow", "box2i", 16, window}}));
+  Result<std::vector<io::FloatImage>> wide = io::readSubimages(kOutput + "exr_wide.exr");
+  REQUIRE_FALSE(wide.ok());
+  INFO(wide.message());
+  CHECK(wide.message().find("100000 x 10") != std::string::npos);
+}
