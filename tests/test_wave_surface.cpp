@@ -246,14 +246,14 @@ GraphicsPipeline createGraphicsPipeline(const detail::ContextState& c, const Pip
   VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   setInfo.bindingCount = spec.sampledSurface ? 1 : 0;
   setInfo.pBindings = &binding;
-  REQUIRE(c.vk.vkCreateDescriptorSetLayout(c.device, &setInfo, nullptr, &out.setLayout) == VK_SUCCESS);
+  REQUIRE(c.vk.vkCreateDescriptorSetLayout(c.device, &setInfo, c.allocator, &out.setLayout) == VK_SUCCESS);
   VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, spec.pushSize};
   VkPipelineLayoutCreateInfo layoutInfo{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
   layoutInfo.setLayoutCount = 1;
   layoutInfo.pSetLayouts = &out.setLayout;
   layoutInfo.pushConstantRangeCount = spec.pushSize > 0 ? 1 : 0;
   layoutInfo.pPushConstantRanges = &range;
-  REQUIRE(c.vk.vkCreatePipelineLayout(c.device, &layoutInfo, nullptr, &out.layout) == VK_SUCCESS);
+  REQUIRE(c.vk.vkCreatePipelineLayout(c.device, &layoutInfo, c.allocator, &out.layout) == VK_SUCCESS);
 
   VkShaderModule modules[2] = {};
   const std::span<const uint32_t> code[2] = {spec.vertex, spec.fragment};
@@ -262,7 +262,7 @@ GraphicsPipeline createGraphicsPipeline(const detail::ContextState& c, const Pip
     VkShaderModuleCreateInfo moduleInfo{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
     moduleInfo.codeSize = code[i].size_bytes();
     moduleInfo.pCode = code[i].data();
-    REQUIRE(c.vk.vkCreateShaderModule(c.device, &moduleInfo, nullptr, &modules[i]) == VK_SUCCESS);
+    REQUIRE(c.vk.vkCreateShaderModule(c.device, &moduleInfo, c.allocator, &modules[i]) == VK_SUCCESS);
     stages[i] = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
     stages[i].stage = i == 0 ? VK_SHADER_STAGE_VERTEX_BIT : VK_SHADER_STAGE_FRAGMENT_BIT;
     stages[i].module = modules[i];
@@ -311,15 +311,15 @@ GraphicsPipeline createGraphicsPipeline(const detail::ContextState& c, const Pip
   info.pColorBlendState = &blend;
   info.pDynamicState = &dynamic;
   info.layout = out.layout;
-  REQUIRE(c.vk.vkCreateGraphicsPipelines(c.device, VK_NULL_HANDLE, 1, &info, nullptr, &out.pipeline) == VK_SUCCESS);
-  for (VkShaderModule module : modules) c.vk.vkDestroyShaderModule(c.device, module, nullptr);
+  REQUIRE(c.vk.vkCreateGraphicsPipelines(c.device, VK_NULL_HANDLE, 1, &info, c.allocator, &out.pipeline) == VK_SUCCESS);
+  for (VkShaderModule module : modules) c.vk.vkDestroyShaderModule(c.device, module, c.allocator);
   return out;
 }
 
 void destroy(const detail::ContextState& c, GraphicsPipeline& p) {
-  c.vk.vkDestroyPipeline(c.device, p.pipeline, nullptr);
-  c.vk.vkDestroyPipelineLayout(c.device, p.layout, nullptr);
-  c.vk.vkDestroyDescriptorSetLayout(c.device, p.setLayout, nullptr);
+  c.vk.vkDestroyPipeline(c.device, p.pipeline, c.allocator);
+  c.vk.vkDestroyPipelineLayout(c.device, p.layout, c.allocator);
+  c.vk.vkDestroyDescriptorSetLayout(c.device, p.setLayout, c.allocator);
 }
 
 void beginRendering(const detail::ContextState& c, VkCommandBuffer cmd, VkImageView view, uint32_t width,
@@ -398,7 +398,7 @@ void frameLoop(uint32_t recordsPerCommandBuffer) {
   poolInfo.poolSizeCount = 1;
   poolInfo.pPoolSizes = &poolSize;
   VkDescriptorPool pool = VK_NULL_HANDLE;
-  REQUIRE(c.vk.vkCreateDescriptorPool(c.device, &poolInfo, nullptr, &pool) == VK_SUCCESS);
+  REQUIRE(c.vk.vkCreateDescriptorPool(c.device, &poolInfo, c.allocator, &pool) == VK_SUCCESS);
   Result<VkDescriptorSet> set = detail::allocateDescriptorSet(c, pool, water.setLayout, "water");
   GLINT_REQUIRE_OK(set);
   // Bound once: the surface's handles never change.
@@ -410,7 +410,7 @@ void frameLoop(uint32_t recordsPerCommandBuffer) {
   commandPoolInfo.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
   commandPoolInfo.queueFamilyIndex = device.queueFamilyIndex();
   VkCommandPool commandPool = VK_NULL_HANDLE;
-  REQUIRE(fn.vkCreateCommandPool(c.device, &commandPoolInfo, nullptr, &commandPool) == VK_SUCCESS);
+  REQUIRE(fn.vkCreateCommandPool(c.device, &commandPoolInfo, c.allocator, &commandPool) == VK_SUCCESS);
   VkCommandBuffer commands[2] = {};
   VkCommandBufferAllocateInfo allocateInfo{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
   allocateInfo.commandPool = commandPool;
@@ -421,7 +421,7 @@ void frameLoop(uint32_t recordsPerCommandBuffer) {
   for (VkFence& fence : fences) {
     VkFenceCreateInfo fenceInfo{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
     fenceInfo.flags = VK_FENCE_CREATE_SIGNALED_BIT;
-    REQUIRE(fn.vkCreateFence(c.device, &fenceInfo, nullptr, &fence) == VK_SUCCESS);
+    REQUIRE(fn.vkCreateFence(c.device, &fenceInfo, c.allocator, &fence) == VK_SUCCESS);
   }
 
   // The splash covers cells x in [10, 20), y in [5, 15) (its edges lie on texel boundaries) with 1/128,
@@ -509,9 +509,9 @@ void frameLoop(uint32_t recordsPerCommandBuffer) {
   CHECK(test::maxAbs(cpu.heights()) > 0.01);
   CHECK(sim.nonFiniteCellsWhenIdle() == 0);
 
-  for (VkFence fence : fences) fn.vkDestroyFence(c.device, fence, nullptr);
-  fn.vkDestroyCommandPool(c.device, commandPool, nullptr);
-  c.vk.vkDestroyDescriptorPool(c.device, pool, nullptr);
+  for (VkFence fence : fences) fn.vkDestroyFence(c.device, fence, c.allocator);
+  fn.vkDestroyCommandPool(c.device, commandPool, c.allocator);
+  c.vk.vkDestroyDescriptorPool(c.device, pool, c.allocator);
   detail::destroy(c, target.value());
   destroy(c, water);
   destroy(c, splat);
