@@ -94,12 +94,31 @@ void pack(const std::vector<T>& file, uint32_t channels, size_t texels, uint32_t
   }
 }
 
+// Like readImage, a band of rows (of tiles) at a time, the buffer growing only after each band is read:
+// a small file whose header claims a large map costs no more memory than the pixels it really holds.
 template <class T>
 Status readPixels(OIIO::ImageInput& in, const std::string& path, FileType type, std::vector<T>& pixels) {
+  constexpr size_t kBandBytes = size_t(8) << 20;
   const OIIO::ImageSpec& spec = in.spec();
-  pixels.resize(size_t(spec.width) * spec.height * spec.nchannels);
-  if (!in.read_image(in.current_subimage(), 0, 0, spec.nchannels, readType(type), pixels.data()))
-    return fileError(ErrorCode::invalidFile, path, "cannot read the pixels (truncated or corrupt?): " + detail::lastError(&in));
+  const size_t rowValues = size_t(spec.width) * size_t(spec.nchannels);
+  const bool tiled = spec.tile_width > 0;
+  const int step = tiled ? std::max(1, spec.tile_height) : 1;
+  const size_t rowsPerBand = std::max<size_t>(1, kBandBytes / (rowValues * sizeof(T)));
+  const int bandRows = int(std::max<size_t>(1, rowsPerBand / size_t(step)) * size_t(step));
+  const int subimage = in.current_subimage();
+  for (int row = 0; row < spec.height; row += bandRows) {
+    const int rows = std::min(bandRows, spec.height - row);
+    pixels.resize((size_t(row) + size_t(rows)) * rowValues);
+    T* band = pixels.data() + size_t(row) * rowValues;
+    const int ybegin = spec.y + row;
+    const bool read = tiled ? in.read_tiles(subimage, 0, spec.x, spec.x + spec.width, ybegin, ybegin + rows, spec.z,
+                                            spec.z + 1, 0, spec.nchannels, readType(type), band)
+                            : in.read_scanlines(subimage, 0, ybegin, ybegin + rows, spec.z, 0, spec.nchannels,
+                                                readType(type), band);
+    if (!read)
+      return fileError(ErrorCode::invalidFile, path,
+                       "cannot read the pixels (truncated or corrupt?): " + detail::lastError(&in));
+  }
   return {};
 }
 
