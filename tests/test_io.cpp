@@ -173,6 +173,21 @@ TEST_CASE("a small file that claims a huge image is refused without allocating i
   CHECK(huge.message().find("32768 x 32768") != std::string::npos);
 }
 
+TEST_CASE("a small file that claims a huge normal map is refused without allocating it", "[io][errors]") {
+  // Regression: readNormalMap (the Toksvig tools' reader, which keeps the file's bit depth) allocated
+  // the whole map from the header, so a 62-byte PNG claiming 16384 x 16384 RGBA took 1 GiB, zero-filled.
+  // It now reads a band of rows at a time, as readImage does.
+  writeBytes(kOutput + "claims_16384_normals.png", truncatedPng(16384, 16384));
+  const int64_t peakBefore = peakResidentBytes();
+  Result<io::NormalMapFile> map = io::readNormalMap(kOutput + "claims_16384_normals.png");
+  const int64_t peakGrowth = peakResidentBytes() - peakBefore;
+  REQUIRE_FALSE(map.ok());
+  INFO(map.message());
+  CHECK(map.status().code() == ErrorCode::invalidFile);
+  INFO("peak resident memory grew by " << peakGrowth << " bytes");
+  CHECK(peakGrowth < (256 << 20));
+}
+
 TEST_CASE("tiled files read the same as scanline files, across band boundaries", "[io]") {
   // readImage decodes a band of rows (of tiles) at a time: an image taller than a band, in tiles whose
   // height does not divide it, checks that the bands meet exactly.
