@@ -79,6 +79,7 @@ Result<GpuImage> createImage(const ContextState& context, const ImageDesc& desc)
   out.height = desc.height;
   out.mipLevels = desc.mipLevels;
   out.arrayLayers = desc.arrayLayers;
+  out.name = desc.name;
 
   VkImageCreateInfo info{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   info.imageType = VK_IMAGE_TYPE_2D;
@@ -131,7 +132,7 @@ Result<VkImageView> createMipView(const ContextState& context, const GpuImage& i
   view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, mip, 1, 0, image.arrayLayers};
   VkImageView handle = VK_NULL_HANDLE;
   VkResult result = context.vk.vkCreateImageView(context.device, &view, context.allocator, &handle);
-  if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateImageView(mip " + std::to_string(mip) + ")");
+  if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateImageView(" + image.name + ", mip " + std::to_string(mip) + ")");
   return handle;
 }
 

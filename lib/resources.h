@@ -4,6 +4,7 @@
 #include <glint/status.h>
 
 #include <cstdint>
+#include <string>
 
 #include "context_state.h"
 
@@ -27,6 +28,7 @@ struct GpuImage {
   VkFormat format = VK_FORMAT_UNDEFINED;
   uint32_t width = 0, height = 0, mipLevels = 1, arrayLayers = 1;
   VkDeviceSize memorySize = 0;
+  std::string name;  // ImageDesc::name, for the messages of what is made from it later (createMipView)
 };
 
 // Device-local image with a view over all of it. Refuses, before creating anything, what Vulkan would
