@@ -945,6 +945,9 @@ Status WaveSim::recordObstacleCopy(VkCommandBuffer cmd, const WaveObstacleImage&
       f != VK_FORMAT_R8_SRGB)
     return Status::error(ErrorCode::unsupportedFormat, "WaveObstacleImage.format = " + std::to_string(f) +
                                                            ": must be a one-byte format (VK_FORMAT_R8_*)");
+  if ((source.usage & VK_IMAGE_USAGE_TRANSFER_SRC_BIT) == 0)
+    return invalid("WaveObstacleImage.usage = " + std::to_string(source.usage) +
+                   ": the image must be created with VK_IMAGE_USAGE_TRANSFER_SRC_BIT (it is copied from)");
   if (source.width != s.desc.width || source.height != s.desc.height)
     return invalid("WaveObstacleImage: a mask of " + std::to_string(source.width) + " x " +
                    std::to_string(source.height) + "; the grid is " + std::to_string(s.desc.width) + " x " +

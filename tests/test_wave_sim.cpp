@@ -197,6 +197,7 @@ TEST_CASE("an obstacle mask copied from an engine image acts as one set from hos
   WaveObstacleImage source;
   source.image = image->image;
   source.format = VK_FORMAT_R8_UNORM;
+  source.usage = imageDesc.usage;
   source.width = desc.width;
   source.height = desc.height;
   source.state = kTransferSource;

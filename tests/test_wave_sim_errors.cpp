@@ -268,8 +268,19 @@ TEST_CASE("WaveSim rejects bad calls: masks, drops, bodies and states that do no
   image.height = 20;
   expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.format = 100", "one-byte"});
   image.format = VK_FORMAT_R8_UNORM;
+  // Wrong format, usage or size: refused before anything is recorded (the command buffer is null, so a
+  // single recorded command would crash).
+  image.usage = VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
+  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.usage = 6", "TRANSFER_SRC"});
+  image.usage = VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
   image.width = 31;
   expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"31 x 20", "the grid is 32 x 20"});
+  image.width = 32;
+  image.height = 40;
+  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"32 x 40", "the grid is 32 x 20"});
+  image.height = 20;
+  image.state.layout = VK_IMAGE_LAYOUT_UNDEFINED;
+  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.state.layout = 0"});
 
   // The object still works after all that: the two queued drops land.
   GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { CHECK(sim.record(cmd, kNaN) == 0); }));

@@ -139,10 +139,12 @@ struct WaveStateImages {
 
 // An engine image to copy the obstacle mask from (recordObstacleCopy): one-byte texels
 // (VK_FORMAT_R8_UNORM, R8_UINT, R8_SNORM, R8_SINT or R8_SRGB), the grid's size, created with
-// VK_IMAGE_USAGE_TRANSFER_SRC_BIT; a non-zero byte marks an obstacle.
+// VK_IMAGE_USAGE_TRANSFER_SRC_BIT; a non-zero byte marks an obstacle. recordObstacleCopy refuses an image
+// whose format, usage or size is wrong before it records anything.
 struct WaveObstacleImage {
   VkImage image = VK_NULL_HANDLE;
   VkFormat format = VK_FORMAT_R8_UNORM;
+  VkImageUsageFlags usage = 0;  // the usage it was created with: needs VK_IMAGE_USAGE_TRANSFER_SRC_BIT
   uint32_t width = 0, height = 0;
   uint32_t mipLevel = 0, arrayLayer = 0;
   ImageState state;  // its state now; recordObstacleCopy leaves it in this state again
