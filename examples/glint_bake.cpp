@@ -4,13 +4,14 @@
 #include <string>
 
 #include "bake_commands.h"
+#include "tool_cli.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"glint-bake: bakes glint's textures offline (run a subcommand with --help for its options)."};
   app.require_subcommand(1);
-  // One line on bad input, as every glint tool does.
+  // One line on bad input, as every glint tool does (tool_cli.h: control characters escaped).
   app.failure_message([](const CLI::App*, const CLI::Error& error) {
-    return std::string("glint-bake: ") + error.what() + " (see --help)\n";
+    return std::string("glint-bake: ") + glint::tools::oneLine(error.what()) + " (see --help)\n";
   });
   int exitCode = 0;
   glint::bake::addMipsCommand(app, exitCode);

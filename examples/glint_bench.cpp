@@ -13,7 +13,7 @@
 
 #include <glint_shaders/bench_bare_step_comp.spv.h>
 
-#include <CLI/CLI.hpp>
+#include "glint_bench_options.h"
 
 #include <algorithm>
 #include <chrono>
@@ -373,16 +373,13 @@ std::string jsonString(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"glint-bench: times glint's GPU work beside a bare stencil shader and the CPU references."};
-  std::string jsonPath, device;
-  bool quick = false;
-  uint32_t runs = 0, frames = 0;
-  app.add_option("--json", jsonPath, "also write the figures as JSON to this file");
-  app.add_flag("--quick", quick, "a short run (fewer steps, runs and frames) for smoke tests");
-  app.add_option("--runs", runs, "timed runs per figure after the warm-up (default 7, --quick 3)")->check(CLI::Range(1u, 1000u));
-  app.add_option("--frames", frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
-  app.add_option("--device", device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  CLI11_PARSE(app, argc, argv);
+  glint::tools::BenchOptions options;
+  const glint::tools::ParseOutcome parsed =
+      glint::tools::parseBenchArguments(std::vector<std::string>(argv + 1, argv + argc), options, std::cout, std::cerr);
+  if (!parsed.run) return parsed.exitCode;
+  const std::string jsonPath = options.jsonPath, device = options.device;
+  const bool quick = options.quick;
+  uint32_t runs = options.runs, frames = options.frames;
   if (runs == 0) runs = quick ? 3 : 7;
   if (frames == 0) frames = quick ? 8 : 60;
   const uint32_t stepDivisor = quick ? 8 : 1;

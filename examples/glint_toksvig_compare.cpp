@@ -23,7 +23,7 @@
 #include <glint/toksvig.h>
 #include <glint/toksvig_mip_generator.h>
 
-#include <CLI/CLI.hpp>
+#include "glint_toksvig_compare_options.h"
 #include <glint_shaders/toksvig_compare_render_comp.spv.h>
 #include <water/gpu_objects.h>
 
@@ -44,24 +44,8 @@ namespace {
   std::exit(code);
 }
 
-struct Options {
-  std::string map = GLINT_DEFAULT_NORMAL_MAP;
-  uint32_t synthetic = 0;
-  uint32_t crop = 0;
-  double minGain = -1;
-  std::string json;
-  std::string device;
-  bool validation = false;
-  bool directX = false;
-  double maxGainLoss = -1;
-  uint32_t minLevel = 1;
-  std::string png;
-  uint32_t panelWidth = 480;
-  uint32_t panelHeight = 270;
-  uint32_t gtSide = 16;
-  float imageExponent = 128;
-  float tilesPerUnit = 1.0f;
-};
+
+using Options = glint::tools::ToksvigCompareOptions;
 
 // The render shader's push constants (toksvig_compare_render.comp).
 struct RenderPush {
@@ -584,38 +568,9 @@ int run(const Options& options) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Before and after: renormalized normal-map mips against Toksvig, measured against the ground truth."};
   Options options;
-  app.add_option("--map", options.map, "tangent-space normal map file (OpenGL green)")->capture_default_str();
-  app.add_option("--synthetic", options.synthetic, "use a synthetic band-limited noise map of this size instead");
-  app.add_option("--crop", options.crop, "use only the top-left N x N texels of the map");
-  app.add_option("--min-gain", options.minGain,
-                 "fail (exit 3) if float64 Toksvig's gain is below this fraction at some level >= 2");
-  app.add_flag("--directx", options.directX, "the map's green channel points down (DirectX convention)");
-  app.add_option("--json", options.json, "write the table as JSON to this file");
-  app.add_option("--max-gain-loss", options.maxGainLoss,
-                 "fail (exit 3) if the library path's gain is more than this fraction below float64's");
-  app.add_option("--device", options.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  app.add_flag("--validate", options.validation, "enable the Khronos validation layer");
-  app.add_option("--png", options.png, "render the before/after image to this PNG");
-  app.add_option("--panel-width", options.panelWidth, "image: width of each of the 4 panels")->capture_default_str();
-  app.add_option("--panel-height", options.panelHeight, "image: height")->capture_default_str();
-  app.add_option("--gt-side", options.gtSide, "image: ground truth takes side^2 samples a pixel")->capture_default_str();
-  app.add_option("--image-exponent", options.imageExponent, "image: Blinn-Phong exponent, 16, 40 or 128")
-      ->capture_default_str();
-  app.add_option("--tiles-per-unit", options.tilesPerUnit, "image: map repeats per camera height")->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
-  if (options.imageExponent != 16 && options.imageExponent != 40 && options.imageExponent != 128) {
-    std::fprintf(stderr, "glint-toksvig-compare: --image-exponent %g: must be 16, 40 or 128\n", options.imageExponent);
-    return 2;
-  }
-  if (options.panelWidth < 8 || options.panelHeight < 8 || options.gtSide < 1) {
-    std::fprintf(stderr, "glint-toksvig-compare: --panel-width, --panel-height must be >= 8 and --gt-side >= 1\n");
-    return 2;
-  }
+  const glint::tools::ParseOutcome parsed = glint::tools::parseToksvigCompareArguments(
+      std::vector<std::string>(argv + 1, argv + argc), options, std::cout, std::cerr);
+  if (!parsed.run) return parsed.exitCode;
   return run(options);
 }

@@ -5,7 +5,7 @@
 #include <glint/headless.h>
 #include <glint/io.h>
 
-#include <CLI/CLI.hpp>
+#include "glint_water_options.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -40,21 +40,14 @@ struct Slot : pond::FrameSlot {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"glint-water: renders the glint pond headless and writes PNG frames."};
-  uint32_t width = 1280, height = 720, frames = 120, every = 40, grid = 128;
-  std::string out = "water-frames", device;
-  bool validation = false, noBoat = false, noRain = false;
-  app.add_option("--width", width, "image width")->check(CLI::Range(16u, 8192u));
-  app.add_option("--height", height, "image height")->check(CLI::Range(16u, 8192u));
-  app.add_option("--frames", frames, "frames to render (at 60 per simulated second)")->check(CLI::Range(1u, 1000000u));
-  app.add_option("--every", every, "write every k-th frame (and always the last)")->check(CLI::Range(1u, 1000000u));
-  app.add_option("--grid", grid, "simulation cells per side")->check(CLI::Range(8u, 4096u));
-  app.add_option("--out", out, "directory for the PNG frames");
-  app.add_option("--device", device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  app.add_flag("--validate", validation, "Khronos validation and synchronization validation; any message fails the run");
-  app.add_flag("--no-boat", noBoat, "no boat (for comparisons)");
-  app.add_flag("--no-rain", noRain, "no rain");
-  CLI11_PARSE(app, argc, argv);
+  glint::tools::WaterOptions options;
+  const glint::tools::ParseOutcome parsed =
+      glint::tools::parseWaterArguments(std::vector<std::string>(argv + 1, argv + argc), options, std::cout, std::cerr);
+  if (!parsed.run) return parsed.exitCode;
+  const uint32_t width = options.width, height = options.height, frames = options.frames, every = options.every,
+                 grid = options.grid;
+  const std::string out = options.out, device = options.device;
+  const bool validation = options.validation, noBoat = options.noBoat, noRain = options.noRain;
 
   try {
     std::error_code ec;

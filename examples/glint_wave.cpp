@@ -12,8 +12,6 @@
 #include <glint/io.h>
 #include <glint/wave_sim.h>
 
-#include <CLI/CLI.hpp>
-
 #include <unistd.h>
 
 #include <chrono>
@@ -24,13 +22,9 @@
 #include <string>
 #include <vector>
 
-namespace {
+#include "glint_wave_options.h"
 
-std::string number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", value);
-  return text;
-}
+namespace {
 
 int fail(const std::string& message) {
   std::fprintf(stderr, "glint-wave: %s\n", message.c_str());
@@ -40,41 +34,25 @@ int fail(const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Runs the WaveSim height-field water simulation headless on the GPU and writes the final height."};
-  std::string init, out, obstacles, boundary = "reflective", deviceName;
-  uint64_t steps = 0;
-  float k = 0, damping = 0;
-  double dt = 1.0 / 60.0;
-  uint32_t spongeWidth = 16;
-  bool quiet = false;
-  app.add_option("--init", init, "initial height: an EXR (or any image) whose first channel is h, at rest")->required();
-  app.add_option("--steps", steps, "number of steps, each one update of the rule")->required();
-  app.add_option("--k", k, "k = (c dt / dx)^2 per step, in (0, 0.5]")->required();
-  app.add_option("--damping", damping, "damping G per second: each step multiplies the velocity by exp(-G * dt)");
-  app.add_option("--dt", dt, "step length in seconds, for the damping (default 1/60)");
+  glint::tools::WaveOptions options;
+  const glint::tools::ParseOutcome parsed =
+      glint::tools::parseWaveArguments(std::vector<std::string>(argv + 1, argv + argc), options, std::cout, std::cerr);
+  if (!parsed.run) return parsed.exitCode;
+  const std::string& init = options.init;
+  const std::string& out = options.out;
+  const std::string& obstacles = options.obstacles;
+  const std::string& boundary = options.boundary;
+  const std::string& deviceName = options.device;
+  const uint64_t steps = options.steps;
+  const float k = options.k, damping = options.damping;
+  const double dt = options.dt;
+  const uint32_t spongeWidth = options.spongeWidth;
+  const bool quiet = options.quiet;
   const std::map<std::string, glint::WaveBoundary> modes = {{"reflective", glint::WaveBoundary::reflective},
                                                             {"fixed", glint::WaveBoundary::fixed},
                                                             {"periodic", glint::WaveBoundary::periodic},
                                                             {"absorbing", glint::WaveBoundary::absorbing},
                                                             {"sponge", glint::WaveBoundary::sponge}};
-  app.add_option("--boundary", boundary, "boundary of all four edges")
-      ->check(CLI::IsMember({"reflective", "fixed", "periodic", "absorbing", "sponge"}));
-  app.add_option("--sponge-width", spongeWidth, "width of the sponge band in cells (--boundary sponge)");
-  app.add_option("--obstacles", obstacles, "obstacle mask image of the grid's size: first channel > 0.5 is an obstacle");
-  app.add_option("--out", out, "final height: a single-channel 32-bit float EXR")->required();
-  app.add_option("--device", deviceName, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  app.add_flag("--quiet", quiet, "no progress and no summary");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp&) {
-    std::printf("%s", app.help().c_str());
-    return 0;
-  } catch (const CLI::ParseError& error) {
-    return fail(std::string(error.what()) + " (see --help)");
-  }
-  // k = 0 would make WaveSim derive k from its default physics instead.
-  if (!(k > 0.0f) || !std::isfinite(k)) return fail("--k " + number(k) + ": must be in (0, 0.5]");
-  if (!(dt > 0) || !std::isfinite(dt)) return fail("--dt " + number(dt) + ": must be a positive number of seconds");
 
   glint::Result<glint::io::FloatImage> initial = glint::io::readImage(init);
   if (!initial) return fail("--init: " + initial.message());

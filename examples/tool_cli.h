@@ -65,4 +65,10 @@ inline ParseOutcome parseCommandLine(CLI::App& app, const std::vector<std::strin
   return {true, 0};
 }
 
+// A check of the parsed values that CLI11 cannot express: the same one line as a parse error.
+inline ParseOutcome badArgument(const CLI::App& app, const std::string& problem, std::ostream& err, int exitCode = 1) {
+  err << app.get_name() << ": " << oneLine(problem) << "\n";
+  return {false, exitCode};
+}
+
 }  // namespace glint::tools

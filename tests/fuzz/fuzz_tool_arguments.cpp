@@ -11,7 +11,11 @@
 #include <vector>
 
 #include "fuzz_input.h"
+#include "glint_bench_options.h"
 #include "glint_info_options.h"
+#include "glint_toksvig_compare_options.h"
+#include "glint_water_options.h"
+#include "glint_wave_options.h"
 
 namespace {
 
@@ -33,6 +37,10 @@ struct Tool {
 
 const Tool kTools[] = {
     {"glint-info", &parse<glint::tools::InfoOptions, glint::tools::parseInfoArguments>},
+    {"glint-wave", &parse<glint::tools::WaveOptions, glint::tools::parseWaveArguments>},
+    {"glint-water", &parse<glint::tools::WaterOptions, glint::tools::parseWaterArguments>},
+    {"glint-bench", &parse<glint::tools::BenchOptions, glint::tools::parseBenchArguments>},
+    {"glint-toksvig-compare", &parse<glint::tools::ToksvigCompareOptions, glint::tools::parseToksvigCompareArguments>},
 };
 
 }  // namespace

@@ -1,0 +1,31 @@
+// glint-bench's command line, apart from its main() so that the argument fuzzer parses it exactly as the
+// tool does (tool_cli.h).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tool_cli.h"
+
+namespace glint::tools {
+
+struct BenchOptions {
+  std::string jsonPath, device;
+  bool quick = false;
+  uint32_t runs = 0, frames = 0;  // 0: the default for the mode
+};
+
+inline ParseOutcome parseBenchArguments(const std::vector<std::string>& arguments, BenchOptions& o, std::ostream& out,
+                                        std::ostream& err) {
+  CLI::App app{"glint-bench: times glint's GPU work beside a bare stencil shader and the CPU references.", "glint-bench"};
+  app.add_option("--json", o.jsonPath, "also write the figures as JSON to this file");
+  app.add_flag("--quick", o.quick, "a short run (fewer steps, runs and frames) for smoke tests");
+  app.add_option("--runs", o.runs, "timed runs per figure after the warm-up (default 7, --quick 3)")
+      ->check(CLI::Range(1u, 1000u));
+  app.add_option("--frames", o.frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
+  app.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  return parseCommandLine(app, arguments, out, err);
+}
+
+}  // namespace glint::tools
