@@ -9,6 +9,7 @@
 #include <glint/context.h>
 #include <glint/headless.h>
 
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <string>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "gpu.h"
+#include "reliability_objects.h"
 #include "pipelines.h"
 #include "resources.h"
 #include "self_test_kernel.h"
@@ -216,4 +218,63 @@ TEST_CASE("an image or buffer Vulkan would reject is refused with the reason, be
   CHECK(empty.status().code() == ErrorCode::invalidArgument);
   CHECK(empty.message().find("empty buffer") != std::string::npos);
   CHECK(test::ledger().snapshot() == before);
+}
+
+namespace {
+
+// What a failure's message says failed: the text before " failed", without the Vulkan call around it
+// ("vkCreateImage(WaveSim height) failed: ..." -> "WaveSim height", "vkCreateDescriptorPool for specular
+// LUT bake failed: ..." -> "specular LUT bake", "WaveSim step failed: ..." -> "WaveSim step").
+std::string whatFailed(const std::string& message) {
+  std::string what = message.substr(0, message.find(" failed"));
+  if (what.rfind("vk", 0) == 0) {
+    const size_t open = what.find('('), forWord = what.find(" for ");
+    if (open != std::string::npos && what.back() == ')') what = what.substr(open + 1, what.size() - open - 2);
+    else if (forWord != std::string::npos) what = what.substr(forWord + 5);
+    else what.clear();  // a bare call: which object's?
+  }
+  return what;
+}
+
+// Sweeps `attempt` with every kind of failure and checks, besides what sweepFailures checks, that every
+// failure's message says what failed: the resource or pipeline by its name, not only the Vulkan call or
+// a mip level.
+void sweepObject(const char* object, const std::function<Status()>& attempt) {
+  for (test::Failure kind : kAllFailures) {
+    INFO(object << ": " << name(kind));
+    std::vector<std::string> messages;
+    const uint32_t points = test::sweepFailures(kind, [&] {
+      Status status = attempt();
+      if (!status.ok()) messages.push_back(status.message());
+      return status;
+    });
+    CHECK(points > 0);
+    std::printf("%s: %s at each of %u failure points, cleanly\n", object, name(kind), points);
+    for (const std::string& message : messages) {
+      INFO(message);
+      const std::string what = whatFailed(message);
+      CHECK(what.size() >= 3);
+      CHECK(what.rfind("mip ", 0) != 0);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("WaveSim::create and its upload ring fail cleanly at every allocation, naming what failed", "[failures][wave]") {
+  test::GpuTest gpu;
+  sweepObject("WaveSim", [] { return test::createAndDestroyWaveSim(test::context()); });
+}
+
+TEST_CASE("ToksvigMipGenerator::create fails cleanly at every allocation, naming what failed", "[failures][toksvig]") {
+  test::GpuTest gpu;
+  for (MipPath path : {MipPath::singlePass, MipPath::perLevel})
+    sweepObject("ToksvigMipGenerator", [path] {
+      return ToksvigMipGenerator::create(test::context(), test::smallToksvigDesc(path)).status();
+    });
+}
+
+TEST_CASE("SpecularLutBaker::create fails cleanly at every allocation, naming what failed", "[failures][lut]") {
+  test::GpuTest gpu;
+  sweepObject("SpecularLutBaker", [] { return SpecularLutBaker::create(test::context(), test::smallLutDesc()).status(); });
 }

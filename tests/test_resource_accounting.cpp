@@ -10,12 +10,15 @@
 #include <glint/context.h>
 #include <glint/headless.h>
 
+#include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 #include <optional>
 #include <vector>
 
 #include "gpu.h"
+#include "reliability_objects.h"
 #include "resources.h"
 #include "self_test_kernel.h"
 #include "vulkan_functions.h"
@@ -25,6 +28,13 @@ using namespace glint;
 namespace {
 
 constexpr uint32_t kCycles = 1000;
+// glint's objects that compile several pipelines are slower to cycle; where a thousand would take
+// minutes, the run with validation (which checks that nothing is left for the layer to report) is
+// shorter, and the thousand run on the device without it, where the process memory is measured. The
+// Toksvig single-pass pipeline alone takes about 0.3 s to create on lavapipe (README: Performance), so
+// that one variant runs kSlowCycles both ways; the per-level variant shares every other resource.
+constexpr uint32_t kValidatedWaveSimCycles = 100;
+constexpr uint32_t kSlowCycles = 20;
 // Over the 900 measured cycles (225 for the transfers): a leak of 300 bytes per cycle (1.2 KiB for the
 // transfers) exceeds the heap bound; lavapipe itself keeps about 25 bytes per shader module. Resident memory is looser: memory freed by the driver's threads
 // stays resident in their allocator arenas, and a pipeline's compiled code is freed only at a later
@@ -78,6 +88,9 @@ struct ObjectCycle {
   const char* name;
   uint32_t cycles;
   std::function<Status(HeadlessDevice&)> run;
+  // On the test device, with the validation layer (which multiplies the cost of every create): 0 means
+  // `cycles`.
+  uint32_t validatedCycles = 0;
 };
 
 std::vector<ObjectCycle> objectCycles() {
@@ -132,6 +145,18 @@ std::vector<ObjectCycle> objectCycles() {
                     region.state = kTransferSource;
                     return device.readImage(region).status();
                   }});
+  list.push_back({"WaveSim (blend image, bodies, obstacle upload ring)", kCycles,
+                  [](HeadlessDevice& device) { return test::createAndDestroyWaveSim(device.context()); },
+                  kValidatedWaveSimCycles});
+  for (MipPath path : {MipPath::singlePass, MipPath::perLevel})
+    list.push_back({path == MipPath::singlePass ? "ToksvigMipGenerator (single pass, every chain)"
+                                                : "ToksvigMipGenerator (per level, every chain)",
+                    path == MipPath::singlePass ? kSlowCycles : kCycles, [path](HeadlessDevice& device) {
+                      return ToksvigMipGenerator::create(device.context(), test::smallToksvigDesc(path)).status();
+                    }});
+  list.push_back({"SpecularLutBaker", kCycles, [](HeadlessDevice& device) {
+                    return SpecularLutBaker::create(device.context(), test::smallLutDesc()).status();
+                  }});
   return list;
 }
 
@@ -142,7 +167,11 @@ TEST_CASE("each object type created and destroyed a thousand times leaves nothin
   test::GpuTest gpu;
   for (const ObjectCycle& cycle : objectCycles()) {
     INFO(cycle.name);
-    test::expectFlatResources(test::device(), cycle.cycles, std::nullopt, [&] { return cycle.run(test::device()); });
+    const auto start = std::chrono::steady_clock::now();
+    const uint32_t cycles = cycle.validatedCycles > 0 ? cycle.validatedCycles : cycle.cycles;
+    test::expectFlatResources(test::device(), cycles, std::nullopt, [&] { return cycle.run(test::device()); });
+    std::printf("%s: %u cycles with validation in %.1f s\n", cycle.name, cycles,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
 }
 
@@ -155,7 +184,10 @@ TEST_CASE("each object type created and destroyed a thousand times leaves proces
   GLINT_REQUIRE_OK(device);
   for (const ObjectCycle& cycle : objectCycles()) {
     INFO(cycle.name);
+    const auto start = std::chrono::steady_clock::now();
     test::expectFlatResources(device.value(), cycle.cycles, kProcessBounds, [&] { return cycle.run(device.value()); });
+    std::printf("%s: %u cycles in %.1f s\n", cycle.name, cycle.cycles,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   }
 }
 

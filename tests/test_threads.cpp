@@ -3,11 +3,14 @@
 // threads, into command buffers of their own, must work with validation silent (the layer's thread
 // checks included).
 //
-// The self-test kernel stands in for glint's objects until they land; WaveSim's test records two
-// WaveSims the same way (recordConcurrently with a lambda that records one of them).
+// The self-test kernel and two WaveSims are recorded this way (recordConcurrently with a lambda that
+// records one of them).
 #include <glint/headless.h>
+#include <glint/reference/wave.h>
+#include <glint/wave_sim.h>
 
 #include <array>
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <functional>
@@ -16,6 +19,7 @@
 #include <vector>
 
 #include "gpu.h"
+#include "wave_test_support.h"
 #include "self_test_kernel.h"
 
 using namespace glint;
@@ -130,4 +134,58 @@ TEST_CASE("two objects recorded from two threads at the same time both work, val
     std::memcpy(texels.data(), bytes->data(), bytes->size());
     CHECK(test::SelfTestKernel::countMismatches(texels) == 0);
   }
+}
+
+TEST_CASE("two WaveSims recorded from two threads at the same time match the reference, validation silent",
+          "[threads][wave]") {
+  test::GpuTest gpu;
+  HeadlessDevice& device = test::device();
+  WaveSimDesc desc;
+  desc.width = 48;
+  desc.height = 40;
+  desc.edges = WaveEdges::all(WaveBoundary::absorbing);
+  desc.maxBodies = 1;
+  // Created from two threads at once as well.
+  std::array<std::optional<Result<WaveSim>>, 2> sims;
+  {
+    std::thread other([&] { sims[1].emplace(WaveSim::create(test::context(), desc)); });
+    sims[0].emplace(WaveSim::create(test::context(), desc));
+    other.join();
+  }
+  for (auto& sim : sims) GLINT_REQUIRE_OK(*sim);
+
+  // Different water in each, so that a mix-up between the two shows.
+  constexpr uint32_t kSteps = 300;
+  std::vector<reference::WaveReference> references;
+  for (uint32_t i = 0; i < 2; ++i) {
+    WaveSim& sim = (*sims[i]).value();
+    const std::vector<float> h = test::randomField(desc.width, desc.height, 40 + i, 0.5f);
+    GLINT_REQUIRE_OK(sim.setState(h));
+    const WaveDrop drop{10.0f + 20.0f * float(i), 20.0f, 3.0f, 0.2f};
+    GLINT_REQUIRE_OK(sim.addDrop(drop));
+    const WaveBody boat{24.0f, 12.0f + 14.0f * float(i), 0.3f, 4.0f, 2.0f, 0.1f};
+    GLINT_REQUIRE_OK(sim.setBody(0, boat));
+    references.emplace_back(test::referenceParameters(sim, desc));
+    references[i].setState(h);
+    references[i].addDrop(drop);
+    references[i].setBody(0, boat);
+    references[i].applyDisturbances();
+    references[i].step(kSteps);
+  }
+  // Each thread records its WaveSim's frame, all steps in one command buffer.
+  REQUIRE(recordConcurrently(device, 2, [&](uint32_t i, VkCommandBuffer cmd) {
+    (*sims[i]).value().recordSteps(cmd, kSteps);
+  }));
+  for (uint32_t i = 0; i < 2; ++i) {
+    const WaveSim& sim = (*sims[i]).value();
+    const test::HeightField field = test::readState(sim);
+    const double difference = test::maxAbsDifference(field.current, references[i].heights());
+    const double scale = std::max(0.5, test::maxAbs(references[i].heights()));
+    INFO("WaveSim " << i << ": max |GPU - reference| = " << difference);
+    CHECK(difference <= 1e-5 * scale);
+    CHECK(sim.nonFiniteCellsWhenIdle() == 0);
+    CHECK(test::maxAbs(field.current) > 1e-3);
+  }
+  // And the two really differ.
+  CHECK(test::maxAbsDifference(test::readState((*sims[0]).value()).current, test::readState((*sims[1]).value()).current) > 1e-3);
 }
