@@ -27,6 +27,7 @@ add_executable(glint-tests
   test_resource_accounting.cpp
   test_failure_paths.cpp
   test_threads.cpp
+  test_wave_soak.cpp
 )
 target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
@@ -282,3 +283,6 @@ endif()
 # soak` (CI: .ci/reliability). A Catch test tagged [.soak] is hidden from discovery and registered here:
 #   add_test(NAME soak.<what> COMMAND glint-tests "[soak]")
 #   set_tests_properties(soak.<what> PROPERTIES LABELS soak ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+add_test(NAME soak.wave_sim_million_steps COMMAND glint-tests "[soak]")
+set_tests_properties(soak.wave_sim_million_steps PROPERTIES LABELS soak TIMEOUT 1800
+                     ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
