@@ -50,6 +50,10 @@ endfunction()
 glint_add_fuzz_target(grid_mesh SOURCES fuzz_grid_mesh.cpp LIBRARIES glint::glint
                       COMPILE_OPTIONS -fno-exceptions -fno-rtti)
 
+# WaveSimDesc, SpecularLutDesc and ToksvigMipGeneratorDesc through each object's create, on lavapipe.
+glint_add_fuzz_target(descriptions SOURCES fuzz_descriptions.cpp LIBRARIES glint::glint
+                      COMPILE_OPTIONS -fno-exceptions -fno-rtti -Wno-missing-field-initializers)
+
 if(TARGET glint::io)
   glint_add_fuzz_target(image_files SOURCES fuzz_image_files.cpp LIBRARIES glint::io PkgConfig::OpenImageIO)
 endif()

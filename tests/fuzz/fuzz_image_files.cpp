@@ -1,13 +1,16 @@
 // Fuzz target: image files through glint::io. The input's bytes become a file with one of the
 // extensions below and glint::io reads it; it must never crash, hang or leak, only return an error that
 // names the file, or an image that holds what its size says.
-// Input: one selector byte (its low bits pick the extension, its top bit readSubimages instead of
-// readImage), then the file's bytes. tests/fuzz/corpus/image_files/ holds small real files so prefixed.
+// Every image read then goes through ToksvigMipGenerator's CPU reference path (consumeImage).
+// Input: one selector byte (its low 6 bits pick the extension; bit 7: readSubimages instead of
+// readImage; bit 6: readNormalMap instead, then the reference mip chain of the map), then the file's bytes. tests/fuzz/corpus/image_files/ holds small real files so prefixed.
 #include <glint/io.h>
+#include <glint/reference/toksvig_mips.h>
 
 #include <OpenImageIO/imageio.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -24,12 +27,40 @@ const char* const kExtensions[] = {".png", ".exr", ".tga", ".tif", ".jpg", ".hdr
 
 std::string g_directory;
 
-// Where the CPU paths that consume a read image plug in: ToksvigMipGenerator's CPU reference (from
-// glint/reference/) builds a mip chain from `image` here when it lands. Until then every pixel is
-// read, so that AddressSanitizer checks the whole buffer is there.
+// ToksvigMipGenerator's CPU path, as glint-bake mips --cpu runs it on a file: the reference chain and
+// its derived maps, from what readImage or readNormalMap returned. The footprints and the decode must
+// hold for any size and any values (NaN and infinities included) without reading out of bounds.
+void consumeNormals(uint32_t width, uint32_t height, std::vector<float> normals) {
+  std::vector<glint::reference::MipLevel> chain = glint::reference::toksvigMipChain(width, height, normals);
+  GLINT_FUZZ_CHECK(chain.size() == glint::reference::mipLevelCount(width, height), "%zu levels for %u x %u",
+                   chain.size(), width, height);
+  GLINT_FUZZ_CHECK(chain.back().width == 1 && chain.back().height == 1, "the last level is %u x %u",
+                   chain.back().width, chain.back().height);
+  (void)glint::reference::toksvigFactorMaps(chain, 64.0f);
+  (void)glint::reference::ggxAlphaMaps(chain, 0.3f);
+}
+
 void consumeImage(const glint::io::FloatImage& image) {
-  volatile float sum = 0.0f;
-  for (float value : image.pixels) sum = sum + (std::isfinite(value) ? value : 0.0f);
+  // The first three channels as a normal (fewer: the missing ones 1), as the CPU reference takes them.
+  std::vector<float> normals(size_t(image.width) * image.height * 3, 1.0f);
+  for (size_t texel = 0; texel < size_t(image.width) * image.height; ++texel)
+    for (uint32_t c = 0; c < std::min(image.channels, 3u); ++c)
+      normals[texel * 3 + c] = image.pixels[texel * image.channels + c] * 2.0f - 1.0f;
+  consumeNormals(image.width, image.height, std::move(normals));
+}
+
+void consumeNormalMap(const glint::io::NormalMapFile& map, const std::string& path) {
+  GLINT_FUZZ_CHECK(map.bytes.size() == size_t(map.width) * map.height * glint::bytesPerTexel(map.encoding),
+                   "%s: %zu bytes for %u x %u %s", path.c_str(), map.bytes.size(), map.width, map.height,
+                   glint::toString(map.encoding));
+  glint::NormalDecoding decoding;
+  decoding.encoding = map.encoding;
+  glint::Result<std::vector<glint::reference::MipLevel>> chain = glint::reference::toksvigMipChain(map.pixels(), decoding);
+  GLINT_FUZZ_CHECK(chain.ok(), "%s: the reference refused what readNormalMap returned: %s", path.c_str(),
+                   chain.message().c_str());
+  GLINT_FUZZ_CHECK(chain->size() == glint::reference::mipLevelCount(map.width, map.height), "%s: %zu levels",
+                   path.c_str(), chain->size());
+  (void)glint::reference::toksvigFactorMaps(chain.value(), 16.0f);
 }
 
 void checkImage(const glint::io::FloatImage& image, const std::string& path) {
@@ -69,13 +100,20 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   glint::fuzz::FuzzInput input(data, size);
   const uint8_t selector = input.takeByte();
-  const std::string path = g_directory + "/input" + kExtensions[(selector & 0x7f) % std::size(kExtensions)];
+  const std::string path = g_directory + "/input" + kExtensions[(selector & 0x3f) % std::size(kExtensions)];
   const std::span<const uint8_t> bytes = input.takeRest();
   {
     std::ofstream file(path, std::ios::binary | std::ios::trunc);
     file.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
   }
-  if (selector & 0x80) {
+  if (selector & 0x40) {
+    glint::Result<glint::io::NormalMapFile> map = glint::io::readNormalMap(path);
+    if (map) {
+      consumeNormalMap(map.value(), path);
+    } else {
+      checkError(map.status(), path);
+    }
+  } else if (selector & 0x80) {
     glint::Result<std::vector<glint::io::FloatImage>> images = glint::io::readSubimages(path);
     if (images) {
       for (const glint::io::FloatImage& image : images.value()) checkImage(image, path);
