@@ -286,3 +286,19 @@ endif()
 add_test(NAME soak.wave_sim_million_steps COMMAND glint-tests "[soak]")
 set_tests_properties(soak.wave_sim_million_steps PROPERTIES LABELS soak TIMEOUT 1800
                      ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
+
+# The sanitizer build runs every test above with the sanitizers' options and suppressions, the tools'
+# included; tools that load the validation layer keep it loaded to exit, as the test binaries do, so
+# that the layer's own leaks are recognised by their module (lsan.supp).
+if(GLINT_SANITIZE)
+  foreach(tool IN ITEMS glint-info glint-bake glint-wave glint-water glint-water-viewer glint-toksvig-compare glint-bench
+                        water-check check_lut_file check_mips_files)
+    if(TARGET ${tool})
+      glint_sanitizer_support(${tool})
+    endif()
+  endforeach()
+  get_property(glint_directory_tests DIRECTORY PROPERTY TESTS)
+  foreach(test IN LISTS glint_directory_tests)
+    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT ${GLINT_SANITIZER_ENVIRONMENT})
+  endforeach()
+endif()

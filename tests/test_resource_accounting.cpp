@@ -27,14 +27,32 @@ using namespace glint;
 
 namespace {
 
-constexpr uint32_t kCycles = 1000;
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GLINT_ACCOUNTING_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define GLINT_ACCOUNTING_ASAN 1
+#endif
+
+// A thousand in the default build. The sanitizer build (Debug, every allocation tracked) runs a tenth
+// of each count, at least 10: there LeakSanitizer checks every allocation at exit as well, and a
+// thousand WaveSim cycles alone took longer than the test timeout of 600 s.
+#ifdef GLINT_ACCOUNTING_ASAN
+constexpr uint32_t kScale = 10;
+#else
+constexpr uint32_t kScale = 1;
+#endif
+constexpr uint32_t scaled(uint32_t cycles) { return cycles / kScale > 10 ? cycles / kScale : 10; }
+constexpr uint32_t kCycles = scaled(1000);
 // glint's objects that compile several pipelines are slower to cycle; where a thousand would take
 // minutes, the run with validation (which checks that nothing is left for the layer to report) is
 // shorter, and the thousand run on the device without it, where the process memory is measured. The
 // Toksvig single-pass pipeline alone takes about 0.3 s to create on lavapipe (README: Performance), so
 // that one variant runs kSlowCycles both ways; the per-level variant shares every other resource.
-constexpr uint32_t kValidatedWaveSimCycles = 100;
-constexpr uint32_t kSlowCycles = 20;
+constexpr uint32_t kValidatedWaveSimCycles = scaled(100);
+constexpr uint32_t kSlowCycles = scaled(20);
 // Over the 900 measured cycles (225 for the transfers): a leak of 300 bytes per cycle (1.2 KiB for the
 // transfers) exceeds the heap bound; lavapipe itself keeps about 25 bytes per shader module. Resident memory is looser: memory freed by the driver's threads
 // stays resident in their allocator arenas, and a pipeline's compiled code is freed only at a later
