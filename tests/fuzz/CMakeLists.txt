@@ -12,7 +12,7 @@ if(GLINT_BUILD_FUZZERS)
 endif()
 
 function(glint_add_fuzz_target target)
-  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBRARIES;INCLUDE_DIRECTORIES;COMPILE_OPTIONS")
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBRARIES;INCLUDE_DIRECTORIES;COMPILE_OPTIONS;FUZZER_OPTIONS")
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
   set(environment ${GLINT_TEST_ENVIRONMENT} ${GLINT_SANITIZER_ENVIRONMENT})
@@ -40,6 +40,7 @@ function(glint_add_fuzz_target target)
     add_test(NAME fuzz.${target}
       COMMAND ${CMAKE_COMMAND} -DFUZZER=$<TARGET_FILE:${fuzzer}> -DTARGET=${target} -DSECONDS=${GLINT_FUZZ_SECONDS}
               -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${target} -DCORPUS=${corpus} -DREGRESSIONS=${regressions}
+              "-DOPTIONS=${arg_FUZZER_OPTIONS}"
               -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
     math(EXPR timeout "${GLINT_FUZZ_SECONDS} * 3 + 60")
     set_tests_properties(fuzz.${target} PROPERTIES LABELS fuzz ENVIRONMENT "${environment}" TIMEOUT ${timeout})
@@ -51,8 +52,13 @@ glint_add_fuzz_target(grid_mesh SOURCES fuzz_grid_mesh.cpp LIBRARIES glint::glin
                       COMPILE_OPTIONS -fno-exceptions -fno-rtti)
 
 # WaveSimDesc, SpecularLutDesc and ToksvigMipGeneratorDesc through each object's create, on lavapipe.
+# libFuzzer's check for leaks after each input is off for this target: lavapipe keeps a 48-byte block of
+# a pipeline where LeakSanitizer cannot see a pointer to it between inputs, and frees it with the device
+# (the replay, fuzz.descriptions.replay, reports no leak at exit in the sanitizer build). What glint
+# itself creates is counted by tests/test_resource_accounting.cpp and test_failure_paths.cpp.
 glint_add_fuzz_target(descriptions SOURCES fuzz_descriptions.cpp LIBRARIES glint::glint
-                      COMPILE_OPTIONS -fno-exceptions -fno-rtti -Wno-missing-field-initializers)
+                      COMPILE_OPTIONS -fno-exceptions -fno-rtti -Wno-missing-field-initializers
+                      FUZZER_OPTIONS -detect_leaks=0)
 
 if(TARGET glint::io)
   glint_add_fuzz_target(image_files SOURCES fuzz_image_files.cpp LIBRARIES glint::io PkgConfig::OpenImageIO)

@@ -11,6 +11,8 @@
 // never shrunk). The Toksvig single-pass pipeline takes about a second to compile on lavapipe, so a
 // description the fuzzer makes valid on that path is created on the per-level path: both paths share
 // the validation, which is what is fuzzed here.
+// A VkFormat is any value of the enum's range, 0 .. 2^31 - 1 (VK_FORMAT_MAX_ENUM): a value past it is
+// undefined behaviour in the caller before glint sees it (UBSan found the fuzzer making 0xffffffff).
 // Input: a byte that picks the description, then its fields in declaration order.
 #include <glint/headless.h>
 #include <glint/reference/toksvig_mips.h>
@@ -77,7 +79,7 @@ void fuzzWaveSim(glint::fuzz::FuzzInput& input, glint::Context& context, uint32_
   desc.maxBodies = input.takeUint32();
   const VkFormat blendFormats[] = {VK_FORMAT_UNDEFINED, VK_FORMAT_R16_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT,
                                    VK_FORMAT_R32_SFLOAT, VK_FORMAT_R8G8B8A8_SRGB};
-  desc.blendFormat = input.takeBool() ? VkFormat(input.takeUint32()) : input.pick(blendFormats);
+  desc.blendFormat = input.takeBool() ? VkFormat(input.takeUint32() & 0x7fffffffu) : input.pick(blendFormats);
   desc.publishedState = takeImageState(input);
   desc.framesInFlight = input.takeUint32();
 
@@ -102,7 +104,7 @@ void fuzzSpecularLut(glint::fuzz::FuzzInput& input, glint::Context& context, uin
   desc.height = input.takeUint32();
   limitArea(desc.width, desc.height, maxSide);
   const VkFormat formats[] = {VK_FORMAT_R16_SFLOAT, VK_FORMAT_R32_SFLOAT, VK_FORMAT_R8_UNORM, VK_FORMAT_UNDEFINED};
-  desc.format = input.takeBool() ? VkFormat(input.takeUint32()) : input.pick(formats);
+  desc.format = input.takeBool() ? VkFormat(input.takeUint32() & 0x7fffffffu) : input.pick(formats);
   desc.layout = glint::SpecularLutLayout(input.takeByte() % 3);
   desc.finalState = takeImageState(input);
 

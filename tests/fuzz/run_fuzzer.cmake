@@ -10,7 +10,7 @@ if(EXISTS ${REGRESSIONS})
   list(APPEND inputs ${REGRESSIONS})
 endif()
 execute_process(
-  COMMAND ${FUZZER} -max_total_time=${SECONDS} -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=30
+  COMMAND ${FUZZER} ${OPTIONS} -max_total_time=${SECONDS} -rss_limit_mb=2048 -malloc_limit_mb=2048 -timeout=30
           -print_final_stats=1 -artifact_prefix=${WORK_DIR}/artifacts/ ${inputs}
   RESULT_VARIABLE result)
 if(NOT result EQUAL 0)
