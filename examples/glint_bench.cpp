@@ -13,7 +13,7 @@
 
 #include <glint_shaders/bench_bare_step_comp.spv.h>
 
-#include <CLI/CLI.hpp>
+#include "glint_bench_options.h"
 
 #include <algorithm>
 #include <chrono>
@@ -378,22 +378,14 @@ std::string jsonString(const std::string& s) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"glint-bench: times glint's GPU work beside a bare stencil shader and the CPU references."};
-  std::string jsonPath, device;
-  bool quick = false, waveOnly = false;
-  uint32_t runs = 0, frames = 0, substeps = 0;
-  app.add_option("--json", jsonPath, "also write the figures as JSON to this file");
-  app.add_flag("--quick", quick, "a short run (fewer steps, runs and frames) for smoke tests");
-  app.add_option("--runs", runs, "timed runs per figure after the warm-up (default 7, --quick 3)")->check(CLI::Range(1u, 1000u));
-  app.add_option("--frames", frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
-  app.add_flag("--wave-only", waveOnly, "time only WaveSim (start-up, steps, the pond frame)");
-  app.add_option("--substeps", substeps, "WaveSimDesc.substepsPerDispatch of the blocked column (default 0: automatic)")
-      ->check(CLI::Range(0u, 4u));
-  app.add_option("--device", device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  std::string only = "all";
-  app.add_option("--only", only, "what to time: all, toksvig (start-up, mip chains and LUT only) or startup")
-      ->check(CLI::IsMember({"all", "toksvig", "startup"}));
-  CLI11_PARSE(app, argc, argv);
+  glint::tools::BenchOptions options;
+  const glint::tools::ParseOutcome parsed =
+      glint::tools::parseBenchArguments(std::vector<std::string>(argv + 1, argv + argc), options, std::cout, std::cerr);
+  if (!parsed.run) return parsed.exitCode;
+  const std::string jsonPath = options.jsonPath, device = options.device, only = options.only;
+  const bool quick = options.quick, waveOnly = options.waveOnly;
+  uint32_t runs = options.runs, frames = options.frames;
+  const uint32_t substeps = options.substeps;
   const bool timeWater = only == "all";
   if (runs == 0) runs = quick ? 3 : 7;
   if (frames == 0) frames = quick ? 8 : 60;

@@ -24,6 +24,11 @@ add_executable(glint-tests
   test_toksvig_mips.cpp
   toksvig_test_support.cpp
   ${GLINT_VOLK_SOURCE_DIR}/volk.c
+  resource_ledger.cpp
+  test_resource_accounting.cpp
+  test_failure_paths.cpp
+  test_threads.cpp
+  test_wave_soak.cpp
 )
 target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
@@ -39,6 +44,7 @@ if(TARGET glint::io)
     gpu.cpp
     test_io.cpp
     test_wave_tool.cpp
+    resource_ledger.cpp
   )
   # Normal-map files and the Toksvig chain on the real maps; the tests write odd files with OpenImageIO.
   target_sources(glint-io-tests PRIVATE test_normal_map_files.cpp test_toksvig_real_maps.cpp toksvig_test_support.cpp)
@@ -222,4 +228,78 @@ if(TARGET glint-bench)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output/bench)
   set_tests_properties(bench.quick_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+endif()
+
+# The sanitizer build (GLINT_SANITIZE): every test runs with the sanitizer options and suppressions of
+# tests/sanitizers/, and canaries prove that a bug of ours is still reported.
+include(${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/sanitizers.cmake)
+glint_sanitizer_support(glint-tests)
+glint_sanitizer_test_environment(glint-tests)
+if(TARGET glint-io-tests)
+  glint_sanitizer_support(glint-io-tests)
+  glint_sanitizer_test_environment(glint-io-tests)
+endif()
+if(GLINT_SANITIZE)
+  # The consumers link the sanitized libglint.a, so they build with the same compiler and sanitizers
+  # (CMake reads CC, CXX, CXXFLAGS and LDFLAGS when it first configures them).
+  set_property(TEST consumer.find_package consumer.add_subdirectory APPEND PROPERTY ENVIRONMENT
+    ${GLINT_SANITIZER_ENVIRONMENT} CC=${CMAKE_C_COMPILER} CXX=${CMAKE_CXX_COMPILER}
+    "CXXFLAGS=-fsanitize=address,undefined -fno-sanitize-recover=undefined" "LDFLAGS=-fsanitize=address,undefined")
+
+  add_executable(glint-sanitizer-canary sanitizers/canary.cpp self_test_kernel.cpp)
+  target_link_libraries(glint-sanitizer-canary PRIVATE glint::glint glint_shaders ${CMAKE_DL_LIBS})
+  target_include_directories(glint-sanitizer-canary PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
+  target_compile_definitions(glint-sanitizer-canary PRIVATE VK_NO_PROTOTYPES)
+  target_compile_options(glint-sanitizer-canary PRIVATE -fno-exceptions -fno-rtti)
+  glint_sanitizer_support(glint-sanitizer-canary)
+  foreach(bug_and_report IN ITEMS
+      "heap-buffer-overflow|ERROR: AddressSanitizer: heap-buffer-overflow[^\n]*\n.*canary.cpp"
+      "signed-integer-overflow|canary.cpp:[0-9]+:[0-9]+: runtime error: signed integer overflow"
+      "leak|ERROR: LeakSanitizer: detected memory leaks.*canary.cpp")
+    string(REPLACE "|" ";" pair "${bug_and_report}")
+    list(GET pair 0 bug)
+    list(GET pair 1 report)
+    add_test(NAME sanitizer.canary.${bug}
+      COMMAND ${CMAKE_COMMAND} "-DCOMMAND=$<TARGET_FILE:glint-sanitizer-canary>;${bug}" "-DREPORT=${report}"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/expect_report.cmake)
+    set_tests_properties(sanitizer.canary.${bug} PROPERTIES LABELS sanitizer
+                         ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
+  endforeach()
+endif()
+
+# Fuzz targets, their replays (in every build) and their seed corpora: tests/fuzz/README.md.
+add_subdirectory(fuzz)
+
+# The tools run as a user runs them (and so under the sanitizers in the sanitizer build).
+if(TARGET glint-info)
+  add_test(NAME tool.glint-info COMMAND glint-info --validate)
+  set_tests_properties(tool.glint-info PROPERTIES LABELS tools PASS_REGULAR_EXPRESSION "glint needs: Vulkan 1\\.3"
+                       ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
+  add_test(NAME tool.glint-info.bad-argument COMMAND glint-info --no-such-option)
+  set_tests_properties(tool.glint-info.bad-argument PROPERTIES LABELS tools WILL_FAIL TRUE
+                       ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
+endif()
+
+# Soak tests: label soak, left out of the quick suite (test preset default) and run by `ctest --preset
+# soak` (CI: .ci/reliability). A Catch test tagged [.soak] is hidden from discovery and registered here:
+#   add_test(NAME soak.<what> COMMAND glint-tests "[soak]")
+#   set_tests_properties(soak.<what> PROPERTIES LABELS soak ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+add_test(NAME soak.wave_sim_million_steps COMMAND glint-tests "[soak]")
+set_tests_properties(soak.wave_sim_million_steps PROPERTIES LABELS soak TIMEOUT 1800
+                     ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
+
+# The sanitizer build runs every test above with the sanitizers' options and suppressions, the tools'
+# included; tools that load the validation layer keep it loaded to exit, as the test binaries do, so
+# that the layer's own leaks are recognised by their module (lsan.supp).
+if(GLINT_SANITIZE)
+  foreach(tool IN ITEMS glint-info glint-bake glint-wave glint-water glint-water-viewer glint-toksvig-compare glint-bench
+                        water-check check_lut_file check_mips_files)
+    if(TARGET ${tool})
+      glint_sanitizer_support(${tool})
+    endif()
+  endforeach()
+  get_property(glint_directory_tests DIRECTORY PROPERTY TESTS)
+  foreach(test IN LISTS glint_directory_tests)
+    set_property(TEST ${test} APPEND PROPERTY ENVIRONMENT ${GLINT_SANITIZER_ENVIRONMENT})
+  endforeach()
 endif()

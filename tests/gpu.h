@@ -2,13 +2,19 @@
 // once per test process, with the validation layer and synchronization validation on.
 //
 // Every test that touches the GPU declares a GpuTest at its top: when the test ends it fails the test
-// if any validation warning or error was reported during it. The test main also fails the whole run
+// if any validation warning or error was reported during it, or if the test left a glint object, device
+// memory or host memory allocated through the test device's Context (see resource_ledger.h). The test main also fails the whole run
 // if a message arrived outside such a scope.
 #pragma once
 
 #include <glint/headless.h>
 
 #include <catch2/catch.hpp>
+
+#include <string>
+#include <vector>
+
+#include "resource_ledger.h"
 
 namespace glint::test {
 
@@ -24,6 +30,22 @@ class GpuTest {
   ~GpuTest();
   GpuTest(const GpuTest&) = delete;
   GpuTest& operator=(const GpuTest&) = delete;
+
+ private:
+  uint32_t messagesAtStart_ = 0;
+  LedgerSnapshot ledgerAtStart_;
+};
+
+// While one lives, a message that is exactly one of `messages` is not counted as a failure: for tests
+// that inject a failure on purpose. Mesa's drivers report each VkResult error they return to the debug
+// messenger, with the bare result name as the message ("VK_ERROR_OUT_OF_HOST_MEMORY"). One at a time.
+class ToleratedMessages {
+ public:
+  explicit ToleratedMessages(std::vector<std::string> messages);
+  ~ToleratedMessages();
+  ToleratedMessages(const ToleratedMessages&) = delete;
+  ToleratedMessages& operator=(const ToleratedMessages&) = delete;
+  uint32_t seen() const;
 };
 
 }  // namespace glint::test
