@@ -5,7 +5,7 @@
 // renormalized); A: 1 - |Na| (so |Na| = 1 - A; see glint/reference/toksvig_mips.h for why the shortening
 // and not the length). With --exponent S two more channels, toksvig.ft and toksvig.fts: the Toksvig factor
 // ft and the filtered exponent ft * S. With --roughness R.exr, R.exr gets the GGX alpha' chain in channel Y
-// (alpha'^2 = alpha^2 + 2 sigma2, alpha = perceptual roughness squared), from --base-roughness or from
+// (alpha'^2 = alpha^2 + 2 sigma2, alpha = perceptual roughness squared), from --base-alpha or from
 // --roughness-map.
 #include <glint/headless.h>
 #include <glint/io.h>
@@ -39,7 +39,7 @@ struct MipsOptions {
   bool noRenormalize = false;
   float exponent = 0.0f;
   std::string roughnessOutput;
-  float baseRoughness = -1.0f;  // < 0: not given
+  float baseRoughness = -1.0f;  // --base-alpha, a GGX alpha; < 0: not given
   std::string roughnessMap;
   std::string roughnessUnit = "perceptual";
   uint32_t roughnessChannel = 0;
@@ -257,9 +257,9 @@ std::vector<io::FloatImage> toImages(const Chains& chains) {
 void runMips(const MipsOptions& options) {
   try {
     if (!options.roughnessOutput.empty() && (options.baseRoughness >= 0.0f) == !options.roughnessMap.empty())
-      throw Failure{"--roughness needs one of --base-roughness and --roughness-map"};
+      throw Failure{"--roughness needs one of --base-alpha and --roughness-map"};
     if (options.roughnessOutput.empty() && (options.baseRoughness >= 0.0f || !options.roughnessMap.empty()))
-      throw Failure{"--base-roughness and --roughness-map need --roughness OUT.exr to write to"};
+      throw Failure{"--base-alpha and --roughness-map need --roughness OUT.exr to write to"};
     if (options.cpu && options.timeRuns > 0) throw Failure{"--time measures the GPU chain: drop --cpu"};
 
     NormalDecoding decoding;
@@ -322,7 +322,8 @@ void addMipsCommand(CLI::App& app, int& exitCode) {
   mips->add_option("--exponent", options->exponent, "Blinn-Phong exponent S: adds ft and ft * S per level")
       ->check(CLI::Range(1e-6f, 65504.0f));
   mips->add_option("--roughness", options->roughnessOutput, "also write the GGX alpha' chain to this .exr");
-  mips->add_option("--base-roughness", options->baseRoughness, "with --roughness: one GGX alpha for the whole map")
+  mips->add_option("--base-alpha", options->baseRoughness,
+                   "with --roughness: one GGX alpha (perceptual roughness squared) for the whole map")
       ->check(CLI::Range(0.0f, 1.0f));
   mips->add_option("--roughness-map", options->roughnessMap,
                    "with --roughness: a roughness map of the normal map's size (its alpha^2 is averaged per level)");

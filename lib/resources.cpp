@@ -12,6 +12,7 @@ Result<VkDeviceMemory> allocate(const ContextState& context, const VkMemoryRequi
                                 VkMemoryPropertyFlags wanted, const char* name) {
   const VkPhysicalDeviceMemoryProperties& memory = context.memoryProperties;
   VkDeviceSize largestHeap = 0;  // of the memory types that fit
+  VkResult deviceFull = VK_SUCCESS;  // a type whose heap is full: the next suitable type may still have room
   for (uint32_t i = 0; i < memory.memoryTypeCount; ++i) {
     if (!(requirements.memoryTypeBits & (1u << i))) continue;
     if ((memory.memoryTypes[i].propertyFlags & wanted) != wanted) continue;
@@ -25,11 +26,18 @@ Result<VkDeviceMemory> allocate(const ContextState& context, const VkMemoryRequi
     info.memoryTypeIndex = i;
     VkDeviceMemory handle = VK_NULL_HANDLE;
     VkResult result = context.vk.vkAllocateMemory(context.device, &info, context.allocator, &handle);
+    if (result == VK_ERROR_OUT_OF_DEVICE_MEMORY) {
+      deviceFull = result;
+      continue;
+    }
     if (result != VK_SUCCESS)
       return Status::vulkan(result, std::string("vkAllocateMemory(") + std::to_string(requirements.size) +
                                         " bytes for " + name + ")");
     return handle;
   }
+  if (deviceFull != VK_SUCCESS)
+    return Status::vulkan(deviceFull, std::string("vkAllocateMemory(") + std::to_string(requirements.size) +
+                                          " bytes for " + name + ") in every memory type that fits");
   if (largestHeap > 0)
     return Status::error(ErrorCode::outOfMemory, std::string(name) + " needs " + std::to_string(requirements.size) +
                                                      " bytes of device memory, more than its largest heap holds (" +

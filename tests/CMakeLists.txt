@@ -170,7 +170,7 @@ if(TARGET glint-bake)
     set_tests_properties(${test}.gpu_matches_cpu PROPERTIES LABELS tools
                          FIXTURES_REQUIRED "${test}.gpu;${test}.cpu")
   endfunction()
-  glint_mips_bakes(stucco pmndrs_normals_0001.png --exponent 64 --base-roughness 0.3 --validate)
+  glint_mips_bakes(stucco pmndrs_normals_0001.png --exponent 64 --base-alpha 0.3 --validate)
   glint_mips_bakes(waves_per_level pmndrs_normals_0007.png --path per-level --green directx --no-renormalize
                    --exponent 16 --roughness-map ${GLINT_NORMALS}/pmndrs_normals_0007.png --roughness-channel 2 --validate)
   add_test(NAME tools.bake_mips.help COMMAND glint-bake mips --help)
@@ -189,7 +189,7 @@ if(TARGET glint-bake)
   glint_mips_refuses(encoding_name "--encoding: rgb9 not in" ${map} --out ${never} --encoding rgb9)
   glint_mips_refuses(unsuited_encoding "cannot be read as rg16Unorm" ${map} --out ${never} --encoding rg16)
   glint_mips_refuses(roughness_without_base "--roughness needs one of" ${map} --out ${never} --roughness ${never})
-  glint_mips_refuses(base_without_roughness "need --roughness" ${map} --out ${never} --base-roughness 0.5)
+  glint_mips_refuses(base_without_roughness "need --roughness" ${map} --out ${never} --base-alpha 0.5)
   glint_mips_refuses(roughness_map_size "is 501 x 512, the normal map is 512 x 512" ${map} --out ${never}
                      --roughness ${never} --roughness-map ${GLINT_NORMALS}/pmndrs_normals_0007.png)
   glint_mips_refuses(exponent_range "--exponent: Value -3 not in range" ${map} --out ${never} --exponent -3)

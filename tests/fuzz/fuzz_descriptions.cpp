@@ -88,7 +88,8 @@ void fuzzWaveSim(glint::fuzz::FuzzInput& input, glint::Context& context, uint32_
   GLINT_FUZZ_CHECK(sim->surface().width == desc.width && sim->surface().height == desc.height, "surface %u x %u",
                    sim->surface().width, sim->surface().height);
   const float k = sim->courantSquared();
-  GLINT_FUZZ_CHECK(k > 0.0f && k <= glint::kMaxCourantSquared, "accepted with k = %g", double(k));
+  // k = 0 is still water (WaveSimDesc.waveSpeed >= 0, so a speed whose k underflows is one too).
+  GLINT_FUZZ_CHECK(k >= 0.0f && k <= glint::kMaxCourantSquared, "accepted with k = %g", double(k));
   const float d = sim->dampingPerStep();
   GLINT_FUZZ_CHECK(d > 0.0f && d <= 1.0f, "accepted with a damping of %g per step", double(d));
   GLINT_FUZZ_CHECK(std::isfinite(sim->stepRate()) && sim->stepRate() > 0.0, "step rate %g", sim->stepRate());
