@@ -10,15 +10,17 @@
 //   flight in the waves.
 // - Every disturbance nets zero volume: rain falls in pairs, a drop and a dent of the same radius and
 //   opposite amplitude centred at the same sub-cell offset (so their discrete volumes are equal to the
-//   last bit), all in open water; the boat's moves conserve volume exactly while its footprints stay
-//   in open water, which its path does.
+//   last bit), all in open water. The boat, pressed in at its first pose, holds its own volume down
+//   (added back below: depth * pi * halfLength * halfWidth / 3, which its discrete footprint matches
+//   to a few per cent, 6e-7 of the mean here); its moves conserve volume exactly while its footprints
+//   stay in open water, which its path does.
 // So the mean level can only be moved by the volume the obstacles take out of the waves in flight, and
 // at most all of it: bound = (drops landed within one damping time, 1 / gamma) * (one drop's volume)
 // / (open cells). With the numbers below (4 pairs per 125-step frame, gamma = 0.5 / s at 60 steps/s:
 // 8 drops within 120 steps, each holding 0.189 over 15,203 open cells) that is 9.9e-5 height units. A
 // run measured 1.7e-5 at worst over ten checkpoints (README: Reliability checks); a drift of 1e-10 per
 // step, a leak of the guard or a volume error in the boat's moves would each break the bound.
-// 1,000 steps per command buffer: about 200 s on lavapipe here.
+// 1,000 steps per command buffer: about 130 s on lavapipe here (idle, 2 threads).
 #include <glint/wave_sim.h>
 
 #include <catch2/catch.hpp>
@@ -121,6 +123,8 @@ TEST_CASE("a million WaveSim steps with rain, a boat and obstacles stay finite, 
   std::printf("soak: k = %.4f, d = %.6f per step; one drop holds %.4f; mean-level bound %.3g\n",
               sim.courantSquared(), sim.dampingPerStep(), dropVolume(), bound);
 
+  constexpr float kBoatHalfLength = 5.0f, kBoatHalfWidth = 2.0f, kBoatDepth = 0.03f;
+  const double kBoatVolume = kBoatDepth * 3.14159265358979 * kBoatHalfLength * kBoatHalfWidth / 3.0;
   Lcg random;
   uint64_t frame = 0;
   double worstMean = 0.0, largest = 0.0;
@@ -136,8 +140,8 @@ TEST_CASE("a million WaveSim steps with rain, a boat and obstacles stay finite, 
           if (queued.ok()) queued = sim.addDrop(bump);
         }
         const float angle = 0.05f * float(frame);
-        const WaveBody boat{60.0f + 25.0f * std::cos(angle), 60.0f + 25.0f * std::sin(angle), angle + 1.5708f, 5.0f,
-                            2.0f, 0.03f};
+        const WaveBody boat{60.0f + 25.0f * std::cos(angle), 60.0f + 25.0f * std::sin(angle), angle + 1.5708f,
+                            kBoatHalfLength, kBoatHalfWidth, kBoatDepth};
         if (queued.ok()) queued = sim.setBody(0, boat);
         sim.recordSteps(cmd, kStepsPerFrame);
       }
@@ -151,7 +155,7 @@ TEST_CASE("a million WaveSim steps with rain, a boat and obstacles stay finite, 
       if (!std::isfinite(h)) ++nonFinite;
       else sum += h, largest = std::max(largest, double(std::fabs(h)));
     }
-    const double mean = sum / double(openCells);
+    const double mean = (sum + kBoatVolume) / double(openCells);
     worstMean = std::max(worstMean, std::fabs(mean));
     std::printf("soak: %llu steps, mean level %.3g, max |h| %.3g, non-finite cells %u (guard), %zu (read back)\n",
                 static_cast<unsigned long long>(sim.stepsRecorded()), mean, largest, sim.nonFiniteCellsWhenIdle(),
