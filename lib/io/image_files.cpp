@@ -110,6 +110,18 @@ Result<FloatImage> readCurrentSubimage(OIIO::ImageInput& in, const std::string& 
 
 namespace {
 
+// The size OpenEXR reads for an attribute type of fixed size, -1 for the others.
+int32_t fixedExrSize(const std::string& type) {
+  static const std::pair<const char*, int32_t> kSizes[] = {
+      {"box2i", 16}, {"box2f", 16}, {"compression", 1}, {"lineOrder", 1}, {"envmap", 1}, {"deepImageState", 1},
+      {"float", 4},  {"int", 4},    {"double", 8},      {"v2i", 8},       {"v2f", 8},    {"v2d", 16},
+      {"v3i", 12},   {"v3f", 12},   {"v3d", 24},        {"m33f", 36},     {"m44f", 64},  {"m33d", 72},
+      {"m44d", 128}, {"chromaticities", 32}, {"tiledesc", 9}, {"timecode", 8}, {"keycode", 28}, {"rational", 8}};
+  for (const auto& [name, size] : kSizes)
+    if (type == name) return size;
+  return -1;
+}
+
 // OpenEXR 3.1 allocates each header attribute at the size the file declares before it compares that
 // with the file (a string attribute is zero-filled, up to 2 GiB), and sizes its offset tables from the
 // data window and tile size in the header. So before OpenImageIO hands a file to OpenEXR, its headers
@@ -154,6 +166,26 @@ Status checkExrHeaders(const std::string& path, uint64_t fileSize) {
         return corrupt("attribute '" + name + "' (" + type + ") claims " + std::to_string(size) + " bytes, but only " +
                        std::to_string(left) + " are left in the file");
       const std::streampos next = file.tellg() + std::streamoff(size);
+      // OpenEXR reads a value of a fixed-size type at its own size and the channel list up to its
+      // terminator, whatever size the file declares: a different size would make its reading and this
+      // walk part ways (the fuzzer found a 30-byte lineOrder that sent OpenEXR into a 2 GB "string").
+      if (const int32_t fixed = fixedExrSize(type); fixed >= 0 && size != fixed)
+        return corrupt("attribute '" + name + "' (" + type + ") claims " + std::to_string(size) + " bytes, not " +
+                       std::to_string(fixed));
+      if (type == "chlist") {
+        int64_t used = 0;
+        for (std::string channel;;) {
+          if (!readName(channel)) return corrupt("attribute '" + name + "' has a channel name past 255 characters");
+          used += int64_t(channel.size()) + 1;
+          if (channel.empty()) break;
+          used += 16;  // pixel type, pLinear + 3 reserved, x and y sampling
+          if (used > size) break;
+          file.seekg(16, std::ios::cur);
+        }
+        if (used != size)
+          return corrupt("attribute '" + name + "' (chlist) claims " + std::to_string(size) +
+                         " bytes, but its channels take " + (used > size ? "more" : std::to_string(used)));
+      }
       if (type == "box2i" && size == 16 && (name == "dataWindow" || name == "displayWindow")) {
         int32_t box[4];
         for (int32_t& value : box)
