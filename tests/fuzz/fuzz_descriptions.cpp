@@ -91,7 +91,9 @@ void fuzzWaveSim(glint::fuzz::FuzzInput& input, glint::Context& context, uint32_
   // k = 0 is still water (WaveSimDesc.waveSpeed >= 0, so a speed whose k underflows is one too).
   GLINT_FUZZ_CHECK(k >= 0.0f && k <= glint::kMaxCourantSquared, "accepted with k = %g", double(k));
   const float d = sim->dampingPerStep();
-  GLINT_FUZZ_CHECK(d > 0.0f && d <= 1.0f, "accepted with a damping of %g per step", double(d));
+  // d = 0 (a damping so strong that exp(-gamma dt) underflows) kills the velocity every step: frozen
+  // water, stable, since the update h + d ((h - h_prev) + k lap h) then leaves h as it is.
+  GLINT_FUZZ_CHECK(d >= 0.0f && d <= 1.0f, "accepted with a damping of %g per step", double(d));
   GLINT_FUZZ_CHECK(std::isfinite(sim->stepRate()) && sim->stepRate() > 0.0, "step rate %g", sim->stepRate());
   GLINT_FUZZ_CHECK((sim->blendTarget().image != VK_NULL_HANDLE) == (desc.blendFormat != VK_FORMAT_UNDEFINED),
                    "blend image against blendFormat %d", int(desc.blendFormat));
