@@ -616,18 +616,19 @@ int main(int argc, char** argv) {
       toksvigCreateMs = secondsSince(created) * 1e3;
       toksvigBytes = liveBytes - before;
       toksvigLevels = mips.levelCount();
-      auto runMips = [&](bool upload) {
+      // One timed chain of `generator`; the first run of each generator uploads the texels.
+      auto runChain = [&](glint::ToksvigMipGenerator& generator, bool upload) {
         return clock.timed(2, [&](VkCommandBuffer cmd) {
           glint::ToksvigMipRecordDesc record;
           if (upload) record.hostPixels = normals;
           clock.stamp(cmd, 0);
-          take(mips.record(cmd, record), "ToksvigMipGenerator::record");
+          take(generator.record(cmd, record), "ToksvigMipGenerator::record");
           clock.stamp(cmd, 1);
         })[0];
       };
-      runMips(true);
+      runChain(mips, true);
       std::vector<double> gpuMs, cpuMs;
-      for (uint32_t r = 0; r < runs; ++r) gpuMs.push_back(runMips(false));
+      for (uint32_t r = 0; r < runs; ++r) gpuMs.push_back(runChain(mips, false));
       toksvigGpuMs = median(gpuMs);
       glint::NormalDecoding decoding;
       const glint::NormalMapPixels pixels{2048, 2048, normals};
@@ -649,18 +650,9 @@ int main(int argc, char** argv) {
         const double compiledBefore = pipelineSeconds;
         glint::ToksvigMipGenerator generator = take(glint::ToksvigMipGenerator::create(context, desc), "ToksvigMipGenerator::create");
         row.pipelineMs = (pipelineSeconds - compiledBefore) * 1e3;
-        auto run = [&](bool upload) {
-          return clock.timed(2, [&](VkCommandBuffer cmd) {
-            glint::ToksvigMipRecordDesc record;
-            if (upload) record.hostPixels = normals;
-            clock.stamp(cmd, 0);
-            take(generator.record(cmd, record), "ToksvigMipGenerator::record");
-            clock.stamp(cmd, 1);
-          })[0];
-        };
-        run(true);
+        runChain(generator, true);
         std::vector<double> variantMs;
-        for (uint32_t r = 0; r < runs; ++r) variantMs.push_back(run(false));
+        for (uint32_t r = 0; r < runs; ++r) variantMs.push_back(runChain(generator, false));
         row.gpuMs = median(variantMs);
         toksvigVariants.push_back(row);
       }
