@@ -878,8 +878,9 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
     return;
   }
 
+  // Each invocation of the one-step pass advances a column of kWaveStepRows cells.
   const uint32_t groupsX = detail::divideRoundingUp(desc.width, gpu::kWaveGroupSize);
-  const uint32_t groupsY = detail::divideRoundingUp(desc.height, gpu::kWaveGroupSize);
+  const uint32_t groupsY = detail::divideRoundingUp(desc.height, gpu::kWaveGroupSize * gpu::kWaveStepRows);
   for (uint32_t i = 0; i < count; ++i) {
     // Each step reads what the previous one wrote and overwrites what it read.
     if (i > 0) detail::computeToComputeBarrier(vk, cmd);
@@ -910,7 +911,7 @@ void WaveSim::State::publishSurface(VkCommandBuffer cmd) {
   detail::pipelineBarrier(vk, cmd, std::span(&toWrite, 1), std::span(&heightsWritten, 1));
   detail::bindCompute(*context, cmd, publish, publishSets[current]);
   vk.vkCmdDispatch(cmd, detail::divideRoundingUp(desc.width, gpu::kWaveGroupSize),
-                   detail::divideRoundingUp(desc.height, gpu::kWaveGroupSize), 1);
+                   detail::divideRoundingUp(desc.height, gpu::kWaveGroupSize * gpu::kWaveStepRows), 1);
   const VkImageMemoryBarrier2 toReaders = detail::imageBarrier(surfaceImage.image, write, desc.publishedState);
   detail::pipelineBarrier(vk, cmd, std::span(&toReaders, 1));
 }

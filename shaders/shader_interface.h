@@ -31,6 +31,10 @@ GLINT_CONST uint kWaveBoundaryAbsorbing = 3;
 GLINT_CONST uint kWaveBoundarySponge = 4;
 // Workgroup edge of every wave pass (a specialization constant, so this is only the default).
 GLINT_CONST uint kWaveGroupSize = 16;
+// Cells each invocation of the one-step pass (wave_step.comp) and of the publish pass handles, a column
+// of them: a workgroup of kWaveGroupSize x kWaveGroupSize invocations covers kWaveGroupSize x
+// (kWaveGroupSize * kWaveStepRows) cells.
+GLINT_CONST uint kWaveStepRows = 4;
 
 // Specialization constant ids shared by the wave passes.
 GLINT_CONST uint kWaveSpecGroupX = 0;

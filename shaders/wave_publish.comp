@@ -20,11 +20,20 @@ float heightNeighbour(ivec2 p) {
 }
 
 void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (!insideGrid(p)) return;
-  float hc = clean(imageLoad(heightNow, p).r);
-  float slopeX = (heightNeighbour(p + ivec2(1, 0)) - heightNeighbour(p + ivec2(-1, 0))) * 0.5;
-  float slopeY = (heightNeighbour(p + ivec2(0, 1)) - heightNeighbour(p + ivec2(0, -1))) * 0.5;
-  float velocity = hc - clean(imageLoad(heightPrev, p).r);
-  imageStore(surface, p, vec4(hc, slopeX, slopeY, velocity));
+  // As in wave_step.comp, each invocation writes a column of kWaveStepRows cells; column[j] holds the
+  // height at row y0 - 1 + j as heightNeighbour would read it, so the vertical slopes reuse loads.
+  const int x = int(gl_GlobalInvocationID.x);
+  const int y0 = int(gl_GlobalInvocationID.y) * int(kWaveStepRows);
+  if (x >= kWidth || y0 >= kHeight) return;
+  float column[kWaveStepRows + 2];
+  for (int j = 0; j < int(kWaveStepRows) + 2; ++j) column[j] = heightNeighbour(ivec2(x, y0 - 1 + j));
+  for (int k = 0; k < int(kWaveStepRows); ++k) {
+    const ivec2 p = ivec2(x, y0 + k);
+    if (p.y >= kHeight) break;
+    const float hc = column[k + 1];
+    const float slopeX = (heightNeighbour(p + ivec2(1, 0)) - heightNeighbour(p + ivec2(-1, 0))) * 0.5;
+    const float slopeY = (column[k + 2] - column[k]) * 0.5;
+    const float velocity = hc - clean(imageLoad(heightPrev, p).r);
+    imageStore(surface, p, vec4(hc, slopeX, slopeY, velocity));
+  }
 }

@@ -3,11 +3,13 @@
 #include "shader_interface.h"
 #include "wave_common.glsl"
 
-// One Verlet step of the wave equation (REFERENCE.md 1.1), one invocation per cell, in ONE dispatch for
-// every boundary mode. Reads h (heightNow) and each cell's own h_prev, and writes h_new over h_prev:
+// One Verlet step of the wave equation (REFERENCE.md 1.1) in ONE dispatch for every boundary mode. Each
+// invocation advances a column of kWaveStepRows cells: it loads the column's heights once, with one row
+// above and one below, so up and down neighbours come from registers and a cell costs about 5.5 image
+// accesses instead of 7. Reads h (heightNow) and each cell's own h_prev, and writes h_new over h_prev:
 // no invocation reads a texel of heightPrev that another one writes. A cell on an absorbing edge is
 // written by its inward neighbour, which alone knows that neighbour's new height (Mur's rule needs
-// it), so the edge cell's own invocation returns at once and never touches heightPrev.
+// it), so the edge cell itself is skipped and never touches heightPrev.
 // Mirrors glint::reference::WaveReference::step operation by operation.
 
 // The sponge factor and the obstacle mark come baked per cell in one image (see wave_disturb.glsl),
@@ -38,15 +40,13 @@ int neighbourIndex(int i, int size, bool below, uint mode) {
   return mode == kWaveBoundaryPeriodic ? (i >= size ? 0 : i) : min(i, size - 1);
 }
 
-float updateCell(ivec2 p, float hc) {
+float updateCell(ivec2 p, float hc, float down, float up) {
   if (kCountNonFinite && !waveFinite(hc)) atomicAdd(guard.nonFiniteCells, 1u);
   float factor = cellFactor(p);
   if (factor < 0.0) return 0.0;  // an obstacle
   float hp = imageLoad(heightPrev, p).r;
   float left = imageLoad(heightNow, ivec2(neighbourIndex(p.x - 1, kWidth, true, kEdgeXMin), p.y)).r;
   float right = imageLoad(heightNow, ivec2(neighbourIndex(p.x + 1, kWidth, false, kEdgeXMax), p.y)).r;
-  float down = imageLoad(heightNow, ivec2(p.x, neighbourIndex(p.y - 1, kHeight, true, kEdgeYMin))).r;
-  float up = imageLoad(heightNow, ivec2(p.x, neighbourIndex(p.y + 1, kHeight, false, kEdgeYMax))).r;
   if (kEdgeXMin == kWaveBoundaryFixed && p.x == 0) left = 0.0;
   if (kEdgeXMax == kWaveBoundaryFixed && p.x == kWidth - 1) right = 0.0;
   if (kEdgeYMin == kWaveBoundaryFixed && p.y == 0) down = 0.0;
@@ -71,17 +71,8 @@ void writeMurCell(ivec2 edge, float hIn, float inNew, float coefficient) {
   imageStore(heightPrev, edge, vec4(value));
 }
 
-void main() {
-  ivec2 p = ivec2(gl_GlobalInvocationID.xy);
-  if (!insideGrid(p)) return;
-  bool murCell = (kAbsXMin && p.x == 0) || (kAbsXMax && p.x == kWidth - 1) || (kAbsYMin && p.y == 0) ||
-                 (kAbsYMax && p.y == kHeight - 1);
-  if (murCell) return;  // written by its inward neighbour below
-
-  float hc = imageLoad(heightNow, p).r;
-  float hn = updateCell(p, hc);
-  imageStore(heightPrev, p, vec4(hn));
-
+// The absorbing edge cells whose inward neighbour p is: Mur's rule needs p's old and new heights.
+void writeMurCells(ivec2 p, float hc, float hn) {
   if (kAbsXMin && p.x == 1) writeMurCell(ivec2(0, p.y), hc, hn, pc.murCoefficient);
   if (kAbsXMax && p.x == kWidth - 2) writeMurCell(ivec2(kWidth - 1, p.y), hc, hn, pc.murCoefficient);
   if (kAbsYMin && p.y == 1) writeMurCell(ivec2(p.x, 0), hc, hn, pc.murCoefficient);
@@ -93,4 +84,28 @@ void main() {
     writeMurCell(ivec2(0, kHeight - 1), hc, hn, pc.murDiagonalCoefficient);
   if (kAbsXMax && kAbsYMax && p.x == kWidth - 2 && p.y == kHeight - 2)
     writeMurCell(ivec2(kWidth - 1, kHeight - 1), hc, hn, pc.murDiagonalCoefficient);
+}
+
+void main() {
+  const int x = int(gl_GlobalInvocationID.x);
+  const int y0 = int(gl_GlobalInvocationID.y) * int(kWaveStepRows);
+  if (x >= kWidth || y0 >= kHeight) return;
+  // column[j] is h at row y0 - 1 + j, the rows beyond an edge resolved by the edge rule (as the down
+  // and up neighbours of one invocation per cell would be); rows past the grid's last are never used.
+  float column[kWaveStepRows + 2];
+  column[0] = imageLoad(heightNow, ivec2(x, neighbourIndex(y0 - 1, kHeight, true, kEdgeYMin))).r;
+  for (int j = 1; j < int(kWaveStepRows) + 2; ++j)
+    column[j] = imageLoad(heightNow, ivec2(x, neighbourIndex(y0 - 1 + j, kHeight, false, kEdgeYMax))).r;
+
+  for (int k = 0; k < int(kWaveStepRows); ++k) {
+    const ivec2 p = ivec2(x, y0 + k);
+    if (p.y >= kHeight) break;
+    const bool murCell = (kAbsXMin && p.x == 0) || (kAbsXMax && p.x == kWidth - 1) || (kAbsYMin && p.y == 0) ||
+                         (kAbsYMax && p.y == kHeight - 1);
+    if (murCell) continue;  // written by its inward neighbour below
+    const float hc = column[k + 1];
+    const float hn = updateCell(p, hc, column[k], column[k + 2]);
+    imageStore(heightPrev, p, vec4(hn));
+    writeMurCells(p, hc, hn);
+  }
 }
