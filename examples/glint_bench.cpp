@@ -600,6 +600,45 @@ int main(int argc, char** argv) {
     const double frameTotal = frameWater + frameDraw;
     const double frameShare = frameTotal > 0 ? frameWater / frameTotal : 0;
 
+    // What a timestamp itself costs: the interval between two back-to-back timestamps. On lavapipe each
+    // vkCmdWriteTimestamp2 flushes the device (about 70 us on the build machine), and every interval
+    // carries one such cost. Against a step or chain figure it is noise; against a sub-millisecond frame
+    // stage it is not, so the seed frame is also timed in batches below.
+    std::vector<double> emptyMs;
+    for (uint32_t r = 0; r < runs; ++r)
+      emptyMs.push_back(clock.timed(2, [&](VkCommandBuffer cmd) {
+        clock.stamp(cmd, 0);
+        clock.stamp(cmd, 1);
+      })[0]);
+    const double timestampOverheadMs = median(emptyMs);
+
+    // The seed configuration on its own: the pond's simulation (128 x 128, rain, the boat, obstacles, two
+    // steps and the publish per 60 Hz frame) without the pond drawn, kSeedBatch frames recorded back to
+    // back in one command buffer between two timestamps, less the empty interval, per frame. Its slots
+    // ring over kSeedBatch frames, so each frame of a batch has its own and the previous batch has
+    // finished (WaveSimDesc::framesInFlight).
+    constexpr uint32_t kSeedBatch = 8;
+    double seedMs = 0;
+    if (timeWater) {
+      pond::PondSimulationDesc seedDesc;
+      seedDesc.framesInFlight = kSeedBatch;
+      pond::PondSimulation seed(gpu.context(), seedDesc);
+      const float frameSeconds = 1.0f / 60.0f;
+      uint32_t frame = 0;
+      auto batch = [&] {
+        return clock.timed(2, [&](VkCommandBuffer cmd) {
+          clock.stamp(cmd, 0);
+          for (uint32_t i = 0; i < kSeedBatch; ++i, ++frame) seed.record(cmd, frameSeconds, float(frame + 1) * frameSeconds);
+          clock.stamp(cmd, 1);
+        })[0];
+      };
+      batch();  // warm-up: the first record clears the state and bakes the cell factors
+      std::vector<double> perFrame;
+      for (uint32_t r = 0; r < runs; ++r) perFrame.push_back(std::max(0.0, batch() - timestampOverheadMs) / kSeedBatch);
+      seedMs = median(perFrame);
+    }
+    const double seedShare = frameTotal > 0 ? seedMs / frameTotal : 0;
+
     // ToksvigMipGenerator: the whole chain of a 2048 x 2048 RGBA8 map (host texels uploaded once, in the
     // warm-up; the timed records reuse them), beside the CPU reference.
     double toksvigGpuMs = 0, toksvigCpuMs = 0, toksvigCreateMs = 0, lutGpuMs = 0, lutCpuMs = 0;
@@ -699,9 +738,14 @@ int main(int argc, char** argv) {
                   double(row.waveBytes) / (double(row.size) * row.size));
     }
     std::printf("  (growth: time per step relative to 128^2 / cell count relative to 128^2)\n");
-    std::printf("\nseed configuration in a 1280 x 720 pond frame, median of %u frames: simulation %.3f ms + publish %.3f ms "
-                "= %.3f ms of %.2f ms (%.2f%%)  [target <= 0.5 ms, < 5%%]\n",
+    std::printf("\ntimestamp cost: %.3f ms between two back-to-back timestamps (each interval below carries one)\n",
+                timestampOverheadMs);
+    std::printf("1280 x 720 pond frame, 128 x 128 seed grid, median of %u frames: simulation %.3f ms + publish %.3f ms "
+                "= %.3f ms of %.2f ms (%.2f%%), each stage with one timestamp's cost\n",
                 timedFrames, frameSim, framePublish, frameWater, frameTotal, 100.0 * frameShare);
+    std::printf("seed configuration (the pond's simulation alone, %u frames a batch, timestamp cost removed): %.3f ms a frame, "
+                "%.2f%% of the pond frame  [target <= 0.5 ms, < 5%%]\n",
+                kSeedBatch, seedMs, 100.0 * seedShare);
     if (!waveOnly) {
     std::printf("ToksvigMipGenerator 2048 x 2048 RGBA8, %u levels: GPU %.2f ms, CPU reference %.1f ms  [target <= 20 ms]; "
                 "create %.1f ms, holds %llu bytes\n",
@@ -719,6 +763,7 @@ int main(int argc, char** argv) {
       std::fprintf(file, "{\n  \"device\": %s,\n  \"driver\": %s,\n  \"lp_num_threads\": %s,\n  \"runs\": %u,\n  \"quick\": %s,\n",
                    jsonString(gpu.deviceName()).c_str(), jsonString(gpu.driverInfo()).c_str(), jsonString(threads).c_str(),
                    runs, quick ? "true" : "false");
+      std::fprintf(file, "  \"timestamp_overhead_ms\": %.6g,\n", timestampOverheadMs);
       std::fprintf(file, "  \"wave_step\": [\n");
       for (size_t i = 0; i < rows.size(); ++i) {
         const WaveRow& row = rows[i];
@@ -737,8 +782,10 @@ int main(int argc, char** argv) {
       std::fprintf(file, "  ],\n");
       std::fprintf(file,
                    "  \"frame\": {\"grid\": 128, \"width\": 1280, \"height\": 720, \"frames\": %u, \"simulation_ms\": %.6g, "
-                   "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g},\n",
-                   timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare);
+                   "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g, "
+                   "\"seed_batch\": %u, \"seed_ms_per_frame\": %.6g, \"seed_share\": %.6g},\n",
+                   timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare, kSeedBatch, seedMs,
+                   seedShare);
       std::fprintf(file,
                    "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g, "
                    "\"create_ms\": %.6g, \"bytes\": %llu},\n",
