@@ -181,8 +181,8 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
   Derived derived;
   derived.substeps = desc.substepsPerDispatch;
   // Automatic is one step per dispatch for now: on lavapipe (the one device measured) the blocked step
-  // ran 3-9x slower than the one-step path (probably per-lane loops for each shared access),
-  // and no GPU has been measured yet.
+  // ran 7-9x slower than the one-step path (see WaveSimDesc::substepsPerDispatch), and no GPU has been
+  // measured yet.
   if (derived.substeps == 0) derived.substeps = 1;
   derived.stepRate = desc.stepRate;
   if (desc.courantSquared != 0.0f) {

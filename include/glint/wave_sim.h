@@ -101,8 +101,9 @@ struct WaveSimDesc {
   uint32_t framesInFlight = 2;
 
   // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): currently 1 on every
-  // device, because on lavapipe, the one device measured, the blocked step ran 3-9x slower than one
-  // step per dispatch (glint-bench; likely, not verified: llvmpipe loops over lanes per shared access);
+  // device, because on lavapipe, the one device measured, the blocked step ran 7-9x slower than one
+  // step per dispatch (glint-bench: 0.15-0.25 of the bare stencil against 1.2-1.4; the workgroup's shape
+  // changed little, so the barriers are not what costs; likely the per-lane shared-memory accesses are);
   // GPUs are unmeasured, so blocking is opt-in. 1: one dispatch per step (two height images).
   // 2..4: each workgroup loads a 32 x 32 tile of h and h_prev with a halo of one cell per step (plus one when it publishes) into shared memory, advances it that many steps and
   // writes it to a second pair of height images (two more R32F images, 8 bytes per cell; the pair
