@@ -181,7 +181,7 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
   Derived derived;
   derived.substeps = desc.substepsPerDispatch;
   // Automatic is one step per dispatch for now: on lavapipe (the one device measured) the blocked step
-  // ran 7-9x slower than the one-step path (see WaveSimDesc::substepsPerDispatch), and no GPU has been
+  // ran 5-9x slower than the one-step path (see WaveSimDesc::substepsPerDispatch), and no GPU has been
   // measured yet.
   if (derived.substeps == 0) derived.substeps = 1;
   derived.stepRate = desc.stepRate;

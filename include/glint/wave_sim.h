@@ -101,7 +101,7 @@ struct WaveSimDesc {
   uint32_t framesInFlight = 2;
 
   // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): currently 1 on every
-  // device, because on lavapipe, the one device measured, the blocked step ran 7-9x slower than one
+  // device, because on lavapipe, the one device measured, the blocked step ran 5-9x slower than one
   // step per dispatch (glint-bench: 0.15-0.25 of the bare stencil against 1.2-1.4; the workgroup's shape
   // changed little, so the barriers are not what costs; likely the per-lane shared-memory accesses are);
   // GPUs are unmeasured, so blocking is opt-in. 1: one dispatch per step (two height images).
