@@ -397,61 +397,40 @@ struct WaveSim::State {
 Status WaveSim::State::createResources() {
   const detail::ContextState& c = *context;
   const uint32_t w = desc.width, h = desc.height;
+  // Every image is one level of the grid's size.
+  auto image = [&](VkFormat format, VkImageUsageFlags usage, const char* name, detail::GpuImage& out) -> Status {
+    detail::ImageDesc d;
+    d.format = format;
+    d.width = w;
+    d.height = h;
+    d.usage = usage;
+    d.name = name;
+    Result<detail::GpuImage> created = detail::createImage(c, d);
+    if (!created) return created.status();
+    out = created.value();
+    return {};
+  };
+  constexpr VkImageUsageFlags storage = VK_IMAGE_USAGE_STORAGE_BIT;
   heightCount = derived.substeps > 1 ? 4 : 2;
-  for (uint32_t i = 0; i < heightCount; ++i) {
-    detail::ImageDesc image;
-    image.format = VK_FORMAT_R32_SFLOAT;
-    image.width = w;
-    image.height = h;
-    image.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    image.name = "WaveSim height";
-    Result<detail::GpuImage> created = detail::createImage(c, image);
-    if (!created) return created.status();
-    heights[i] = created.value();
-  }
-  {
-    detail::ImageDesc image;
-    image.format = VK_FORMAT_R8_UINT;
-    image.width = w;
-    image.height = h;
-    image.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    image.name = "WaveSim obstacle mask";
-    Result<detail::GpuImage> created = detail::createImage(c, image);
-    if (!created) return created.status();
-    mask = created.value();
-  }
-  {
-    detail::ImageDesc image;
-    image.format = VK_FORMAT_R32_SFLOAT;
-    image.width = w;
-    image.height = h;
-    image.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    image.name = "WaveSim cell factors";
-    Result<detail::GpuImage> created = detail::createImage(c, image);
-    if (!created) return created.status();
-    cellFactors = created.value();
-  }
-  {
-    detail::ImageDesc image;
-    image.format = VK_FORMAT_R16G16B16A16_SFLOAT;
-    image.width = w;
-    image.height = h;
-    image.usage = VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT;
-    image.name = "WaveSim published surface";
-    Result<detail::GpuImage> created = detail::createImage(c, image);
-    if (!created) return created.status();
-    surfaceImage = created.value();
-  }
+  for (uint32_t i = 0; i < heightCount; ++i)
+    if (Status s = image(VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_SRC_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                         "WaveSim height", heights[i]);
+        !s)
+      return s;
+  if (Status s = image(VK_FORMAT_R8_UINT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "WaveSim obstacle mask", mask); !s)
+    return s;
+  if (Status s = image(VK_FORMAT_R32_SFLOAT, storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT, "WaveSim cell factors", cellFactors);
+      !s)
+    return s;
+  if (Status s = image(VK_FORMAT_R16G16B16A16_SFLOAT, storage | VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                       "WaveSim published surface", surfaceImage);
+      !s)
+    return s;
   if (desc.blendFormat != VK_FORMAT_UNDEFINED) {
-    detail::ImageDesc image;
-    image.format = desc.blendFormat;
-    image.width = w;
-    image.height = h;
-    image.usage = VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT;
-    image.name = "WaveSim blend image";
-    Result<detail::GpuImage> created = detail::createImage(c, image);
-    if (!created) return created.status();
-    blend = created.value();
+    if (Status s = image(desc.blendFormat, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | storage | VK_IMAGE_USAGE_TRANSFER_DST_BIT,
+                         "WaveSim blend image", blend);
+        !s)
+      return s;
   }
 
   VkSamplerCreateInfo info{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
