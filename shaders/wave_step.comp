@@ -17,7 +17,8 @@
 layout(constant_id = kWaveSpecCellFactors) const bool kCellFactors = false;
 // Only the first step of a record counts non-finite heights: bad values enter h only between records
 // (disturbances, uploads, outside writes), and every step's output is finite, so the later steps of a
-// record would count nothing; skipping the test and its atomic there saves about a tenth of a step.
+// record would count nothing; skipping the test and its atomic there saved 0-15% of a step in glint-bench
+// runs (about 5%, within the machine's noise), at the price of a second pipeline per variant.
 layout(constant_id = kWaveSpecCountNonFinite) const bool kCountNonFinite = true;
 
 layout(binding = 0, r32f) uniform readonly image2D heightNow;
