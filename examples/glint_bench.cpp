@@ -392,13 +392,19 @@ int main(int argc, char** argv) {
   const uint32_t stepDivisor = quick ? 8 : 1;
 
   try {
+    // Mesa reads this when the device is created; lavapipe compiles a pipeline with LLVM at its first
+    // dispatch and keeps the result in ~/.cache/mesa_shader_cache, which hides that cost after one run.
+    if (options.coldShaderCache && setenv("MESA_SHADER_CACHE_DISABLE", "true", 1) != 0)
+      throw std::runtime_error("cannot set MESA_SHADER_CACHE_DISABLE");
+    const char* cacheEnv = std::getenv("MESA_SHADER_CACHE_DISABLE");
+    const std::string shaderCacheDisable = cacheEnv ? cacheEnv : "unset";
     glint::HeadlessDesc headlessDesc;
     headlessDesc.device = device;
     glint::HeadlessDevice gpu = take(glint::HeadlessDevice::create(headlessDesc), "HeadlessDevice::create");
     const char* threadsEnv = std::getenv("LP_NUM_THREADS");
     const std::string threads = threadsEnv ? threadsEnv : "unset";
-    std::printf("glint-bench: %s, LP_NUM_THREADS=%s, %u runs per figure after a warm-up%s\n", gpu.driverInfo().c_str(),
-                threads.c_str(), runs, quick ? " (--quick)" : "");
+    std::printf("glint-bench: %s, LP_NUM_THREADS=%s, MESA_SHADER_CACHE_DISABLE=%s, %u runs per figure after a warm-up%s\n",
+                gpu.driverInfo().c_str(), threads.c_str(), shaderCacheDisable.c_str(), runs, quick ? " (--quick)" : "");
     if (gpu.timestampPeriodNs() <= 0) throw std::runtime_error("the queue has no timestamps");
 
     // Start-up first, before anything has compiled a pipeline in this process: Context::create, then one
@@ -458,7 +464,31 @@ int main(int argc, char** argv) {
                 (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
                 (unsigned long long)startup.specularBytes);
 
-    if (only == "startup") return 0;
+    // The JSON file's head and its last object, start-up: shared by a full run and --only startup.
+    auto openJson = [&]() -> std::FILE* {
+      std::FILE* file = std::fopen(jsonPath.c_str(), "w");
+      if (!file) throw std::runtime_error("cannot write '" + jsonPath + "'");
+      std::fprintf(file, "{\n  \"device\": %s,\n  \"driver\": %s,\n  \"lp_num_threads\": %s,\n  \"runs\": %u,\n  \"quick\": %s,\n",
+                   jsonString(gpu.deviceName()).c_str(), jsonString(gpu.driverInfo()).c_str(), jsonString(threads).c_str(),
+                   runs, quick ? "true" : "false");
+      std::fprintf(file, "  \"mesa_shader_cache_disable\": %s,\n", jsonString(shaderCacheDisable).c_str());
+      return file;
+    };
+    auto closeJsonWithStartup = [&](std::FILE* file) {
+      std::fprintf(file,
+                   "  \"startup\": {\"context_ms\": %.6g, \"wavesim_ms\": %.6g, \"toksvig_mips_ms\": %.6g, \"specular_lut_ms\": %.6g, "
+                   "\"total_ms\": %.6g, \"pipelines\": %u, \"pipelines_ms\": %.6g, \"first_use_ms\": %.6g, "
+                   "\"wavesim_128_bytes\": %llu, \"toksvig_mips_256_bytes\": %llu, \"specular_lut_bytes\": %llu}\n}\n",
+                   startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
+                   startup.pipelines, startup.pipelineMs, startup.firstUseMs, (unsigned long long)startup.waveSimBytes,
+                   (unsigned long long)startup.toksvigBytes, (unsigned long long)startup.specularBytes);
+      if (std::fclose(file) != 0) throw std::runtime_error("cannot write '" + jsonPath + "'");
+      std::printf("wrote %s\n", jsonPath.c_str());
+    };
+    if (only == "startup") {
+      if (!jsonPath.empty()) closeJsonWithStartup(openJson());
+      return 0;
+    }
     GpuClock clock(gpu);
 
     // WaveSim step throughput beside the bare step and the CPU reference. Per run, the three GPU
@@ -758,11 +788,7 @@ int main(int argc, char** argv) {
     std::printf("start-up (Context + one of each object): %.2f ms  [target <= 50 ms]\n", startup.totalMs());
 
     if (!jsonPath.empty()) {
-      std::FILE* file = std::fopen(jsonPath.c_str(), "w");
-      if (!file) throw std::runtime_error("cannot write '" + jsonPath + "'");
-      std::fprintf(file, "{\n  \"device\": %s,\n  \"driver\": %s,\n  \"lp_num_threads\": %s,\n  \"runs\": %u,\n  \"quick\": %s,\n",
-                   jsonString(gpu.deviceName()).c_str(), jsonString(gpu.driverInfo()).c_str(), jsonString(threads).c_str(),
-                   runs, quick ? "true" : "false");
+      std::FILE* file = openJson();
       std::fprintf(file, "  \"timestamp_overhead_ms\": %.6g,\n", timestampOverheadMs);
       std::fprintf(file, "  \"wave_step\": [\n");
       for (size_t i = 0; i < rows.size(); ++i) {
@@ -800,15 +826,7 @@ int main(int argc, char** argv) {
       std::fprintf(file, "  ],\n");
       std::fprintf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
                    lutGpuMs, lutCpuMs);
-      std::fprintf(file,
-                   "  \"startup\": {\"context_ms\": %.6g, \"wavesim_ms\": %.6g, \"toksvig_mips_ms\": %.6g, \"specular_lut_ms\": %.6g, "
-                   "\"total_ms\": %.6g, \"pipelines\": %u, \"pipelines_ms\": %.6g, \"first_use_ms\": %.6g, "
-                   "\"wavesim_128_bytes\": %llu, \"toksvig_mips_256_bytes\": %llu, \"specular_lut_bytes\": %llu}\n}\n",
-                   startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
-                   startup.pipelines, startup.pipelineMs, startup.firstUseMs, (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
-                   (unsigned long long)startup.specularBytes);
-      if (std::fclose(file) != 0) throw std::runtime_error("cannot write '" + jsonPath + "'");
-      std::printf("wrote %s\n", jsonPath.c_str());
+      closeJsonWithStartup(file);
     }
     return 0;
   } catch (const std::exception& error) {

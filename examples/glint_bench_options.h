@@ -13,6 +13,7 @@ namespace glint::tools {
 struct BenchOptions {
   std::string jsonPath, device;
   bool quick = false, waveOnly = false;
+  bool coldShaderCache = false;  // MESA_SHADER_CACHE_DISABLE=true before the device is created
   uint32_t runs = 0, frames = 0;  // 0: the default for the mode
   uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column
   std::string only = "all";
@@ -29,6 +30,9 @@ inline ParseOutcome parseBenchArguments(const std::vector<std::string>& argument
   app.add_flag("--wave-only", o.waveOnly, "time only WaveSim (start-up, steps, the pond frame)");
   app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column (default 0: automatic)")
       ->check(CLI::Range(0u, 4u));
+  app.add_flag("--cold-shader-cache", o.coldShaderCache,
+               "set MESA_SHADER_CACHE_DISABLE=true before creating the device, so that first use pays the driver's "
+               "shader compile as on a fresh machine (Mesa drivers such as lavapipe)");
   app.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
   app.add_option("--only", o.only, "what to time: all, toksvig (start-up, mip chains and LUT only) or startup")
       ->check(CLI::IsMember({"all", "toksvig", "startup"}));

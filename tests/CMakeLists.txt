@@ -228,6 +228,11 @@ if(TARGET glint-bench)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output/bench)
   set_tests_properties(bench.quick_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+  # --only startup --cold-shader-cache: the start-up figures with Mesa's shader cache off, written as JSON.
+  add_test(NAME bench.startup_cold_json
+    COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:glint-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/output/bench/startup.json
+            -DMODE=startup_cold -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
+  set_tests_properties(bench.startup_cold_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
 endif()
 
 # The sanitizer build (GLINT_SANITIZE): every test runs with the sanitizer options and suppressions of
