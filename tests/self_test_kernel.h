@@ -3,6 +3,7 @@
 #pragma once
 
 #include <glint/context.h>
+#include <glint/headless.h>
 
 #include <vector>
 
@@ -25,6 +26,17 @@ class SelfTestKernel {
   // Records the dispatch and leaves the image ready for a copy (kTransferSource).
   void record(VkCommandBuffer cmd) const;
   const detail::GpuImage& image() const { return image_; }
+  // The image as a HeadlessDevice transfer region (R32F, kWidth x kHeight) in `state`: kTransferSource
+  // after record(), nothing before anything has written it.
+  ImageRegion region(const ImageState& state = {}) const {
+    ImageRegion region;
+    region.image = image_.image;
+    region.format = VK_FORMAT_R32_SFLOAT;
+    region.width = kWidth;
+    region.height = kHeight;
+    region.state = state;
+    return region;
+  }
   // Compares texels read back from the image with the expected pattern; returns the mismatches.
   static uint32_t countMismatches(const std::vector<float>& texels);
 

@@ -26,12 +26,7 @@ TEST_CASE("an embedded compute shader runs and writes what the host expects", "[
   Result<test::SelfTestKernel> kernel = test::SelfTestKernel::create(test::context().state());
   GLINT_REQUIRE_OK(kernel);
   GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { kernel->record(cmd); }));
-  ImageRegion region;
-  region.image = kernel->image().image;
-  region.format = VK_FORMAT_R32_SFLOAT;
-  region.width = test::SelfTestKernel::kWidth;
-  region.height = test::SelfTestKernel::kHeight;
-  region.state = kTransferSource;
+  const ImageRegion region = kernel->region(kTransferSource);
   Result<std::vector<std::byte>> bytes = test::device().readImage(region);
   GLINT_REQUIRE_OK(bytes);
   std::vector<float> texels(bytes->size() / sizeof(float));
@@ -118,11 +113,7 @@ TEST_CASE("image transfers round-trip and refuse a wrong size", "[context]") {
   test::GpuTest gpu;
   Result<test::SelfTestKernel> kernel = test::SelfTestKernel::create(test::context().state());
   GLINT_REQUIRE_OK(kernel);
-  ImageRegion region;
-  region.image = kernel->image().image;
-  region.format = VK_FORMAT_R32_SFLOAT;
-  region.width = test::SelfTestKernel::kWidth;
-  region.height = test::SelfTestKernel::kHeight;
+  ImageRegion region = kernel->region();
   std::vector<float> texels(region.width * region.height);
   for (size_t i = 0; i < texels.size(); ++i) texels[i] = float(i) * 0.25f - 7.0f;
   GLINT_REQUIRE_OK(test::device().writeImage(region, std::as_bytes(std::span(texels)), kTransferSource));

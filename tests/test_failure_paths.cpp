@@ -118,11 +118,7 @@ TEST_CASE("HeadlessDevice::readImage and writeImage fail cleanly when their stag
   HeadlessDevice& device = test::device();
   Result<test::SelfTestKernel> kernel = test::SelfTestKernel::create(test::context().state());
   GLINT_REQUIRE_OK(kernel);
-  ImageRegion region;
-  region.image = kernel->image().image;
-  region.format = VK_FORMAT_R32_SFLOAT;
-  region.width = test::SelfTestKernel::kWidth;
-  region.height = test::SelfTestKernel::kHeight;
+  ImageRegion region = kernel->region();
   std::vector<float> texels(size_t(region.width) * region.height);
   for (size_t i = 0; i < texels.size(); ++i) texels[i] = float(i);
   GLINT_REQUIRE_OK(device.writeImage(region, std::as_bytes(std::span(texels)), kTransferSource));

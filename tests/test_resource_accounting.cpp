@@ -152,11 +152,7 @@ std::vector<ObjectCycle> objectCycles() {
                   [](HeadlessDevice& device) -> Status {
                     Result<test::SelfTestKernel> kernel = test::SelfTestKernel::create(device.context().state());
                     if (!kernel) return kernel.status();
-                    ImageRegion region;
-                    region.image = kernel->image().image;
-                    region.format = VK_FORMAT_R32_SFLOAT;
-                    region.width = test::SelfTestKernel::kWidth;
-                    region.height = test::SelfTestKernel::kHeight;
+                    ImageRegion region = kernel->region();
                     const std::vector<float> texels(size_t(region.width) * region.height, 0.5f);
                     if (Status status = device.writeImage(region, std::as_bytes(std::span(texels)), kTransferSource); !status)
                       return status;

@@ -122,12 +122,7 @@ TEST_CASE("two objects recorded from two threads at the same time both work, val
   }));
 
   for (auto& kernel : kernels) {
-    ImageRegion region;
-    region.image = (*kernel)->image().image;
-    region.format = VK_FORMAT_R32_SFLOAT;
-    region.width = test::SelfTestKernel::kWidth;
-    region.height = test::SelfTestKernel::kHeight;
-    region.state = kTransferSource;
+    const ImageRegion region = (*kernel)->region(kTransferSource);
     Result<std::vector<std::byte>> bytes = device.readImage(region);
     GLINT_REQUIRE_OK(bytes);
     std::vector<float> texels(bytes->size() / sizeof(float));
