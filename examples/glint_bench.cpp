@@ -138,10 +138,15 @@ class GpuClock {
   }
   ~GpuClock() { vkDestroyQueryPool(gpu_.device(), pool_, nullptr); }
   VkQueryPool pool() const { return pool_; }
-  void stamp(VkCommandBuffer cmd, uint32_t query) const {
-    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_, query);
+  // Milliseconds between a timestamp before what `work` records and one after it.
+  double around(const std::function<void(VkCommandBuffer)>& work) {
+    return timed(2, [&](VkCommandBuffer cmd) {
+      stamp(cmd, 0);
+      work(cmd);
+      stamp(cmd, 1);
+    })[0];
   }
-  // `record` writes queries 0..used-1 itself (via stamp() or WaveTimestamps).
+  // `record` writes queries 0..used-1 itself (WaveTimestamps, or around()'s two).
   std::vector<double> timed(uint32_t used, const std::function<void(VkCommandBuffer)>& record) {
     take(gpu_.submit([&](VkCommandBuffer cmd) {
       vkCmdResetQueryPool(cmd, pool_, 0, kQueries);
@@ -156,6 +161,9 @@ class GpuClock {
   }
 
  private:
+  void stamp(VkCommandBuffer cmd, uint32_t query) const {
+    vkCmdWriteTimestamp2(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool_, query);
+  }
   glint::HeadlessDevice& gpu_;
   VkQueryPool pool_ = VK_NULL_HANDLE;
 };
@@ -520,11 +528,7 @@ int main(int argc, char** argv) {
         return clock.timed(3, [&](VkCommandBuffer cmd) { sim.recordSteps(cmd, steps, &stamps); })[0];
       };
       auto runBare = [&](uint32_t steps) {
-        return clock.timed(2, [&](VkCommandBuffer cmd) {
-          clock.stamp(cmd, 0);
-          bare.record(cmd, steps);
-          clock.stamp(cmd, 1);
-        })[0];
+        return clock.around([&](VkCommandBuffer cmd) { bare.record(cmd, steps); });
       };
       runWave(plain, row.gpuSteps);  // warm-up (and the uploads)
       runWave(full, row.gpuSteps);
@@ -636,10 +640,7 @@ int main(int argc, char** argv) {
     // stage it is not, so the seed frame is also timed in batches below.
     std::vector<double> emptyMs;
     for (uint32_t r = 0; r < runs; ++r)
-      emptyMs.push_back(clock.timed(2, [&](VkCommandBuffer cmd) {
-        clock.stamp(cmd, 0);
-        clock.stamp(cmd, 1);
-      })[0]);
+      emptyMs.push_back(clock.around([](VkCommandBuffer) {}));
     const double timestampOverheadMs = median(emptyMs);
 
     // The seed configuration on its own: the pond's simulation (128 x 128, rain, the boat, obstacles, two
@@ -656,11 +657,9 @@ int main(int argc, char** argv) {
       const float frameSeconds = 1.0f / 60.0f;
       uint32_t frame = 0;
       auto batch = [&] {
-        return clock.timed(2, [&](VkCommandBuffer cmd) {
-          clock.stamp(cmd, 0);
+        return clock.around([&](VkCommandBuffer cmd) {
           for (uint32_t i = 0; i < kSeedBatch; ++i, ++frame) seed.record(cmd, frameSeconds, float(frame + 1) * frameSeconds);
-          clock.stamp(cmd, 1);
-        })[0];
+        });
       };
       batch();  // warm-up: the first record clears the state and bakes the cell factors
       std::vector<double> perFrame;
@@ -687,13 +686,9 @@ int main(int argc, char** argv) {
       toksvigLevels = mips.levelCount();
       // One timed chain of `generator`; the first run of each generator uploads the texels.
       auto runChain = [&](glint::ToksvigMipGenerator& generator, bool upload) {
-        return clock.timed(2, [&](VkCommandBuffer cmd) {
-          glint::ToksvigMipRecordDesc record;
-          if (upload) record.hostPixels = normals;
-          clock.stamp(cmd, 0);
-          take(generator.record(cmd, record), "ToksvigMipGenerator::record");
-          clock.stamp(cmd, 1);
-        })[0];
+        glint::ToksvigMipRecordDesc record;
+        if (upload) record.hostPixels = normals;
+        return clock.around([&](VkCommandBuffer cmd) { take(generator.record(cmd, record), "ToksvigMipGenerator::record"); });
       };
       runChain(mips, true);
       std::vector<double> gpuMs, cpuMs;
@@ -728,11 +723,7 @@ int main(int argc, char** argv) {
 
       glint::SpecularLutBaker lut = take(glint::SpecularLutBaker::create(context, benchLutDesc()), "SpecularLutBaker::create");
       auto runLut = [&] {
-        return clock.timed(2, [&](VkCommandBuffer cmd) {
-          clock.stamp(cmd, 0);
-          lut.record(cmd);
-          clock.stamp(cmd, 1);
-        })[0];
+        return clock.around([&](VkCommandBuffer cmd) { lut.record(cmd); });
       };
       runLut();
       gpuMs.clear();
