@@ -28,9 +28,10 @@ if(GLINT_BUILD_FUZZERS)
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
-# Vulkan headers only: the library never links the loader. glslangValidator and spirv-val compile
-# and check the embedded shaders.
+# Vulkan headers only: the library never links the loader. glslangValidator, spirv-opt and spirv-val
+# compile, optimize and check the embedded shaders.
 find_package(Vulkan 1.3 REQUIRED COMPONENTS glslangValidator)
+find_program(GLINT_SPIRV_OPT spirv-opt REQUIRED)
 find_program(GLINT_SPIRV_VAL spirv-val REQUIRED)
 find_package(glm REQUIRED)
 

@@ -1,7 +1,11 @@
 # glint_embed_shaders(TARGET <name> NAMESPACE <c++ namespace> SOURCES <glsl files...>)
 #
-# Compiles each GLSL file to SPIR-V for Vulkan 1.3 with glslangValidator, checks it with spirv-val
-# and turns it into a header <stem>_<stage>.spv.h holding `inline constexpr uint32_t <stem>_<stage>[]`.
+# Compiles each GLSL file to SPIR-V for Vulkan 1.3 with glslangValidator, optimizes it with spirv-opt
+# -O, checks it with spirv-val and turns it into a header <stem>_<stage>.spv.h holding
+# `inline constexpr uint32_t <stem>_<stage>[]`. glslang's SPIR-V is unoptimized (every function call,
+# local variable and temporary as written), and a driver that compiles at pipeline creation pays for it
+# there: spirv-opt halved lavapipe's vkCreateComputePipelines for the Toksvig single-pass shader (README,
+# Performance). spirv-opt does no unsafe floating-point rewrites, so results do not change.
 # glslangValidator writes a depfile, so a change to any #included file rebuilds the shader.
 # <name> becomes an INTERFACE target whose include directory holds the generated headers.
 function(glint_embed_shaders)
@@ -25,6 +29,7 @@ function(glint_embed_shaders)
       OUTPUT ${header}
       COMMAND Vulkan::glslangValidator --quiet -V --target-env vulkan1.3 ${include_flags}
               --depfile ${spv}.d -o ${spv} ${src_abs}
+      COMMAND ${GLINT_SPIRV_OPT} -O --target-env=vulkan1.3 ${spv} -o ${spv}
       COMMAND ${GLINT_SPIRV_VAL} --target-env vulkan1.3 ${spv}
       COMMAND ${CMAKE_COMMAND} -DINPUT=${spv} -DOUTPUT=${header} -DSYMBOL=${symbol}
               -DNAMESPACE=${ARG_NAMESPACE} -P ${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake
