@@ -16,14 +16,18 @@
 #include "glint_bench_options.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <functional>
+#include <mutex>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "water/frame_timer.h"
@@ -61,19 +65,30 @@ PFN_vkGetDeviceProcAddr realGetDeviceProcAddr = nullptr;
 PFN_vkAllocateMemory realAllocateMemory = nullptr;
 PFN_vkFreeMemory realFreeMemory = nullptr;
 PFN_vkCreateComputePipelines realCreateComputePipelines = nullptr;
+// --startup-threads 2 creates objects on two threads at once, so the wrappers lock the ledger, and each
+// thread keeps its own count: an object's bytes are the difference across its create() on one thread.
+// Unsigned arithmetic: a free on another thread moves that thread's count, never this one's.
+std::mutex ledgerMutex;
 std::vector<std::pair<VkDeviceMemory, VkDeviceSize>> liveAllocations;
-VkDeviceSize liveBytes = 0;
-// Start-up is mostly pipeline compilation on lavapipe: the same wrapper counts and times it.
-uint32_t pipelinesCreated = 0;
-double pipelineSeconds = 0;
+thread_local VkDeviceSize liveBytes = 0;
+// Start-up is mostly pipeline compilation on lavapipe: the same wrapper counts and times it (summed over
+// threads).
+std::atomic<uint32_t> pipelinesCreated{0};
+std::atomic<int64_t> pipelineNanoseconds{0};
+thread_local uint32_t threadPipelines = 0;  // this thread's share of the two
+thread_local int64_t threadPipelineNanoseconds = 0;
+double pipelineMs() { return double(pipelineNanoseconds.load()) * 1e-6; }
 
 VKAPI_ATTR VkResult VKAPI_CALL countingCreateComputePipelines(VkDevice device, VkPipelineCache cache, uint32_t count,
                                                               const VkComputePipelineCreateInfo* infos,
                                                               const VkAllocationCallbacks* allocator, VkPipeline* pipelines) {
   const Clock::time_point start = Clock::now();
   const VkResult result = realCreateComputePipelines(device, cache, count, infos, allocator, pipelines);
-  pipelineSeconds += std::chrono::duration<double>(Clock::now() - start).count();
+  const int64_t nanoseconds = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
+  pipelineNanoseconds += nanoseconds;
   pipelinesCreated += count;
+  threadPipelineNanoseconds += nanoseconds;
+  threadPipelines += count;
   return result;
 }
 
@@ -81,12 +96,14 @@ VKAPI_ATTR VkResult VKAPI_CALL countingAllocateMemory(VkDevice device, const VkM
                                                       const VkAllocationCallbacks* allocator, VkDeviceMemory* memory) {
   const VkResult result = realAllocateMemory(device, info, allocator, memory);
   if (result == VK_SUCCESS) {
+    const std::lock_guard<std::mutex> lock(ledgerMutex);
     liveAllocations.emplace_back(*memory, info->allocationSize);
     liveBytes += info->allocationSize;
   }
   return result;
 }
 VKAPI_ATTR void VKAPI_CALL countingFreeMemory(VkDevice device, VkDeviceMemory memory, const VkAllocationCallbacks* allocator) {
+  const std::lock_guard<std::mutex> lock(ledgerMutex);
   for (size_t i = 0; i < liveAllocations.size(); ++i)
     if (liveAllocations[i].first == memory) {
       liveBytes -= liveAllocations[i].second;
@@ -337,9 +354,11 @@ struct ToksvigVariant {
 
 struct StartupFigures {
   double contextMs = 0, waveSimMs = 0, toksvigMs = 0, specularMs = 0, firstUseMs = 0, pipelineMs = 0;
+  uint32_t threads = 1;
+  double objectsMs = 0;  // wall clock from the first object's create() to the last one's return
   uint32_t pipelines = 0, wavePipelines = 0;
   double wavePipelineMs = 0;
-  double totalMs() const { return contextMs + waveSimMs + toksvigMs + specularMs; }
+  double totalMs() const { return contextMs + objectsMs; }
   uint64_t waveSimBytes = 0, toksvigBytes = 0, specularBytes = 0;
 };
 
@@ -406,13 +425,19 @@ int main(int argc, char** argv) {
       throw std::runtime_error("cannot set MESA_SHADER_CACHE_DISABLE");
     const char* cacheEnv = std::getenv("MESA_SHADER_CACHE_DISABLE");
     const std::string shaderCacheDisable = cacheEnv ? cacheEnv : "unset";
+    // glibc reads its tunables at process start; recorded because glibc.malloc.hugetlb=1 changes how much
+    // lavapipe's pipeline creation pays for page faults (README, Performance).
+    const char* tunablesEnv = std::getenv("GLIBC_TUNABLES");
+    const std::string glibcTunables = tunablesEnv ? tunablesEnv : "unset";
     glint::HeadlessDesc headlessDesc;
     headlessDesc.device = device;
     glint::HeadlessDevice gpu = take(glint::HeadlessDevice::create(headlessDesc), "HeadlessDevice::create");
     const char* threadsEnv = std::getenv("LP_NUM_THREADS");
     const std::string threads = threadsEnv ? threadsEnv : "unset";
-    std::printf("glint-bench: %s, LP_NUM_THREADS=%s, MESA_SHADER_CACHE_DISABLE=%s, %u runs per figure after a warm-up%s\n",
-                gpu.driverInfo().c_str(), threads.c_str(), shaderCacheDisable.c_str(), runs, quick ? " (--quick)" : "");
+    std::printf("glint-bench: %s, LP_NUM_THREADS=%s, MESA_SHADER_CACHE_DISABLE=%s, GLIBC_TUNABLES=%s, %u runs per figure after a "
+                "warm-up%s\n",
+                gpu.driverInfo().c_str(), threads.c_str(), shaderCacheDisable.c_str(), glibcTunables.c_str(), runs,
+                quick ? " (--quick)" : "");
     if (gpu.timestampPeriodNs() <= 0) throw std::runtime_error("the queue has no timestamps");
 
     // Start-up first, before anything has compiled a pipeline in this process: Context::create, then one
@@ -426,18 +451,26 @@ int main(int argc, char** argv) {
       return c;
     }();
     {
-      VkDeviceSize before = liveBytes;
-      Clock::time_point t = Clock::now();
-      glint::WaveSim sim = take(glint::WaveSim::create(context, benchWaveDesc(128, false, substeps)), "WaveSim::create");
-      startup.waveSimMs = secondsSince(t) * 1e3;
-      startup.waveSimBytes = liveBytes - before;
-      startup.wavePipelines = pipelinesCreated;
-      startup.wavePipelineMs = pipelineSeconds * 1e3;
+      // Each object's create() is timed on the thread that runs it; with two threads, the WaveSim is
+      // created on this one while a second creates the Toksvig generator and the LUT baker.
+      startup.threads = options.startupThreads;
+      std::optional<glint::WaveSim> simSlot;
       std::optional<glint::ToksvigMipGenerator> mips;
       std::optional<glint::SpecularLutBaker> lut;
-      if (!waveOnly) {
-        before = liveBytes;
-        t = Clock::now();
+      auto createWaveSim = [&] {
+        const VkDeviceSize before = liveBytes;
+        const uint32_t pipelinesBefore = threadPipelines;
+        const int64_t nanosecondsBefore = threadPipelineNanoseconds;
+        const Clock::time_point t = Clock::now();
+        simSlot.emplace(take(glint::WaveSim::create(context, benchWaveDesc(128, false, substeps)), "WaveSim::create"));
+        startup.waveSimMs = secondsSince(t) * 1e3;
+        startup.waveSimBytes = liveBytes - before;
+        startup.wavePipelines = threadPipelines - pipelinesBefore;
+        startup.wavePipelineMs = double(threadPipelineNanoseconds - nanosecondsBefore) * 1e-6;
+      };
+      auto createToksvigAndLut = [&] {
+        VkDeviceSize before = liveBytes;
+        Clock::time_point t = Clock::now();
         mips.emplace(take(glint::ToksvigMipGenerator::create(context, benchToksvigDesc(256)), "ToksvigMipGenerator::create"));
         startup.toksvigMs = secondsSince(t) * 1e3;
         startup.toksvigBytes = liveBytes - before;
@@ -446,11 +479,35 @@ int main(int argc, char** argv) {
         lut.emplace(take(glint::SpecularLutBaker::create(context, benchLutDesc()), "SpecularLutBaker::create"));
         startup.specularMs = secondsSince(t) * 1e3;
         startup.specularBytes = liveBytes - before;
+      };
+      const Clock::time_point objectsStart = Clock::now();
+      if (startup.threads == 2 && !waveOnly) {
+        std::exception_ptr failure;
+        std::thread second([&] {
+          try {
+            createToksvigAndLut();
+          } catch (...) {
+            failure = std::current_exception();
+          }
+        });
+        try {
+          createWaveSim();
+        } catch (...) {
+          second.join();
+          throw;
+        }
+        second.join();
+        if (failure) std::rethrow_exception(failure);
+      } else {
+        createWaveSim();
+        if (!waveOnly) createToksvigAndLut();
       }
+      startup.objectsMs = secondsSince(objectsStart) * 1e3;
+      glint::WaveSim& sim = *simSlot;
       startup.pipelines = pipelinesCreated;
-      startup.pipelineMs = pipelineSeconds * 1e3;
+      startup.pipelineMs = pipelineMs();
       const std::vector<std::byte> normals = bumpyNormals(256);
-      t = Clock::now();
+      const Clock::time_point t = Clock::now();
       take(gpu.submit([&](VkCommandBuffer cmd) {
         sim.recordSteps(cmd, 2);
         if (mips) {
@@ -462,10 +519,17 @@ int main(int argc, char** argv) {
       }), "first use");
       startup.firstUseMs = secondsSince(t) * 1e3;
     }
-    std::printf("start-up: Context %.2f ms + WaveSim 128^2 %.2f + ToksvigMipGenerator 256^2 %.2f + SpecularLutBaker %.2f = %.2f ms, "
-                "of which %u vkCreateComputePipelines %.2f ms (first use of all three: %.1f ms more)\n",
-                startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
-                startup.pipelines, startup.pipelineMs, startup.firstUseMs);
+    if (startup.threads == 1)
+      std::printf("start-up: Context %.2f ms + WaveSim 128^2 %.2f + ToksvigMipGenerator 256^2 %.2f + SpecularLutBaker %.2f = %.2f ms, "
+                  "of which %u vkCreateComputePipelines %.2f ms (first use of all three: %.1f ms more)\n",
+                  startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
+                  startup.pipelines, startup.pipelineMs, startup.firstUseMs);
+    else
+      std::printf("start-up on 2 threads: Context %.2f ms + %.2f ms for the objects (one thread: WaveSim 128^2 %.2f; the other: "
+                  "ToksvigMipGenerator 256^2 %.2f + SpecularLutBaker %.2f) = %.2f ms; %u vkCreateComputePipelines took %.2f ms "
+                  "summed over the threads (first use of all three: %.1f ms more)\n",
+                  startup.contextMs, startup.objectsMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs,
+                  startup.totalMs(), startup.pipelines, startup.pipelineMs, startup.firstUseMs);
     std::printf("  WaveSim 128^2 (substepsPerDispatch = %u) made %u pipelines in %.2f ms%s\n", substeps,
                 startup.wavePipelines, startup.wavePipelineMs, waveOnly ? " (--wave-only: no Toksvig or LUT objects)" : "");
     std::printf("memory held: WaveSim 128^2 %llu bytes, ToksvigMipGenerator 256^2 %llu, SpecularLutBaker 3 x 128^2 %llu\n",
@@ -479,16 +543,18 @@ int main(int argc, char** argv) {
       std::fprintf(file, "{\n  \"device\": %s,\n  \"driver\": %s,\n  \"lp_num_threads\": %s,\n  \"runs\": %u,\n  \"quick\": %s,\n",
                    jsonString(gpu.deviceName()).c_str(), jsonString(gpu.driverInfo()).c_str(), jsonString(threads).c_str(),
                    runs, quick ? "true" : "false");
-      std::fprintf(file, "  \"mesa_shader_cache_disable\": %s,\n", jsonString(shaderCacheDisable).c_str());
+      std::fprintf(file, "  \"mesa_shader_cache_disable\": %s,\n  \"glibc_tunables\": %s,\n", jsonString(shaderCacheDisable).c_str(),
+                   jsonString(glibcTunables).c_str());
       return file;
     };
     auto closeJsonWithStartup = [&](std::FILE* file) {
       std::fprintf(file,
-                   "  \"startup\": {\"context_ms\": %.6g, \"wavesim_ms\": %.6g, \"toksvig_mips_ms\": %.6g, \"specular_lut_ms\": %.6g, "
-                   "\"total_ms\": %.6g, \"pipelines\": %u, \"pipelines_ms\": %.6g, \"first_use_ms\": %.6g, "
+                   "  \"startup\": {\"threads\": %u, \"context_ms\": %.6g, \"wavesim_ms\": %.6g, \"toksvig_mips_ms\": %.6g, "
+                   "\"specular_lut_ms\": %.6g, \"objects_ms\": %.6g, \"total_ms\": %.6g, \"pipelines\": %u, \"pipelines_ms\": %.6g, \"first_use_ms\": %.6g, "
                    "\"wavesim_128_bytes\": %llu, \"toksvig_mips_256_bytes\": %llu, \"specular_lut_bytes\": %llu}\n}\n",
-                   startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
-                   startup.pipelines, startup.pipelineMs, startup.firstUseMs, (unsigned long long)startup.waveSimBytes,
+                   startup.threads, startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs,
+                   startup.objectsMs, startup.totalMs(), startup.pipelines, startup.pipelineMs, startup.firstUseMs,
+                   (unsigned long long)startup.waveSimBytes,
                    (unsigned long long)startup.toksvigBytes, (unsigned long long)startup.specularBytes);
       if (std::fclose(file) != 0) throw std::runtime_error("cannot write '" + jsonPath + "'");
       std::printf("wrote %s\n", jsonPath.c_str());
@@ -711,9 +777,9 @@ int main(int argc, char** argv) {
         glint::ToksvigMipGeneratorDesc desc = benchToksvigDesc(2048);
         desc.path = row.path;
         desc.singlePassBlockSide = row.blockSide;
-        const double compiledBefore = pipelineSeconds;
+        const double compiledBefore = pipelineMs();
         glint::ToksvigMipGenerator generator = take(glint::ToksvigMipGenerator::create(context, desc), "ToksvigMipGenerator::create");
-        row.pipelineMs = (pipelineSeconds - compiledBefore) * 1e3;
+        row.pipelineMs = pipelineMs() - compiledBefore;
         runChain(generator, true);
         std::vector<double> variantMs;
         for (uint32_t r = 0; r < runs; ++r) variantMs.push_back(runChain(generator, false));

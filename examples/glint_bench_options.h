@@ -16,6 +16,7 @@ struct BenchOptions {
   bool coldShaderCache = false;  // MESA_SHADER_CACHE_DISABLE=true before the device is created
   uint32_t runs = 0, frames = 0;  // 0: the default for the mode
   uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column
+  uint32_t startupThreads = 1;    // 2: the start-up objects are created on two threads at once
   std::string only = "all";
 };
 
@@ -33,6 +34,10 @@ inline ParseOutcome parseBenchArguments(const std::vector<std::string>& argument
   app.add_flag("--cold-shader-cache", o.coldShaderCache,
                "set MESA_SHADER_CACHE_DISABLE=true before creating the device, so that first use pays the driver's "
                "shader compile as on a fresh machine (Mesa drivers such as lavapipe)");
+  app.add_option("--startup-threads", o.startupThreads,
+                 "threads that create the start-up objects: 1 (one after another, the default) or 2 (WaveSim on one, "
+                 "ToksvigMipGenerator and SpecularLutBaker on the other, at once, as an engine's job system would)")
+      ->check(CLI::Range(1u, 2u));
   app.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
   app.add_option("--only", o.only, "what to time: all, toksvig (start-up, mip chains and LUT only) or startup")
       ->check(CLI::IsMember({"all", "toksvig", "startup"}));

@@ -1,10 +1,11 @@
 # Runs glint-bench --quick and checks that it exits 0 and writes valid JSON with every key README
 # "Performance" promises. No timing is asserted: speed is for the benchmark to report, not for tests.
 # cmake -DBENCH=<glint-bench> -DOUT=<json file> [-DMODE=startup_cold] -P bench_smoke.cmake
-# MODE=startup_cold: --only startup --cold-shader-cache instead, which writes the head and start-up only.
+# MODE=startup_cold: --only startup --cold-shader-cache --startup-threads 2 instead, which writes the head
+# and start-up only, with the objects created on two threads at once.
 file(REMOVE ${OUT})
 if(MODE STREQUAL "startup_cold")
-  set(arguments --only startup --cold-shader-cache)
+  set(arguments --only startup --cold-shader-cache --startup-threads 2)
 else()
   set(arguments --quick)
 endif()
@@ -28,10 +29,10 @@ function(require_positive)  # require_positive(<key path...>): a number > 0
     message(FATAL_ERROR "${OUT}: ${ARGN} = '${value}' ${error}: expected a number > 0")
   endif()
 endfunction()
-foreach(key device driver lp_num_threads runs mesa_shader_cache_disable)
+foreach(key device driver lp_num_threads runs mesa_shader_cache_disable glibc_tunables)
   require(${key})
 endforeach()
-foreach(key context_ms wavesim_ms toksvig_mips_ms specular_lut_ms total_ms first_use_ms wavesim_128_bytes
+foreach(key threads context_ms wavesim_ms toksvig_mips_ms specular_lut_ms objects_ms total_ms first_use_ms wavesim_128_bytes
             toksvig_mips_256_bytes specular_lut_bytes pipelines pipelines_ms)
   require_positive(startup ${key})
 endforeach()
@@ -39,6 +40,10 @@ if(MODE STREQUAL "startup_cold")
   string(JSON cache GET "${json}" mesa_shader_cache_disable)
   if(NOT cache STREQUAL "true")
     message(FATAL_ERROR "${OUT}: mesa_shader_cache_disable = '${cache}', expected 'true' with --cold-shader-cache")
+  endif()
+  string(JSON threads GET "${json}" startup threads)
+  if(NOT threads EQUAL 2)
+    message(FATAL_ERROR "${OUT}: startup.threads = '${threads}', expected 2 with --startup-threads 2")
   endif()
   return()
 endif()
