@@ -43,7 +43,6 @@ struct WaveSpecialization {
   uint32_t edgeXMin = 0, edgeXMax = 0, edgeYMin = 0, edgeYMax = 0;
   int32_t spongeWidth = 1;
   VkBool32 cellFactors = VK_FALSE;
-  VkBool32 countNonFinite = VK_TRUE;
 };
 constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
     {gpu::kWaveSpecGroupX, offsetof(WaveSpecialization, groupX), 4},
@@ -56,7 +55,6 @@ constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
     {gpu::kWaveSpecEdgeYMax, offsetof(WaveSpecialization, edgeYMax), 4},
     {gpu::kWaveSpecSpongeWidth, offsetof(WaveSpecialization, spongeWidth), 4},
     {gpu::kWaveSpecCellFactors, offsetof(WaveSpecialization, cellFactors), 4},
-    {gpu::kWaveSpecCountNonFinite, offsetof(WaveSpecialization, countNonFinite), 4},
 };
 
 // Where the wave passes keep the height and mask images between passes and between frames.
@@ -311,9 +309,10 @@ struct WaveSim::State {
   detail::GpuBuffer stateUpload;     // host visible, allocated by the first setState: 2 * cells floats per slot
   detail::GpuBuffer maskUpload;      // host visible, allocated by the first setObstacles: cells bytes per slot
 
-  // The one-step path (derived.substeps == 1), [cell factors][counting]: the first step of a record
-  // counts non-finite cells, the others do not; only the variants the description can use are made.
-  detail::ComputePipeline step[2][2];
+  // The one-step path (derived.substeps == 1), [cell factors]: only the variants the description can
+  // use are made. The first step of a record counts non-finite cells (kWaveBlockFlagCount), the others
+  // do not.
+  detail::ComputePipeline step[2];
   detail::ComputePipeline blocked;   // derived.substeps > 1
   detail::ComputePipeline disturb, publish;
   VkDescriptorPool stepPool = VK_NULL_HANDLE, disturbPool = VK_NULL_HANDLE, publishPool = VK_NULL_HANDLE;
@@ -322,7 +321,7 @@ struct WaveSim::State {
   VkDescriptorSet disturbSets[2]{};  // [pair]
   const detail::ComputePipeline& stepLayoutSource() const {
     if (blocked.pipeline != VK_NULL_HANDLE) return blocked;
-    return step[0][0].pipeline != VK_NULL_HANDLE ? step[0][0] : step[1][0];
+    return step[0].pipeline != VK_NULL_HANDLE ? step[0] : step[1];
   }
 
   WaveSurface surface;
@@ -369,7 +368,7 @@ struct WaveSim::State {
     const detail::ContextState& c = *context;
     for (VkDescriptorPool pool : {stepPool, disturbPool, publishPool})
       if (pool != VK_NULL_HANDLE) c.vk.vkDestroyDescriptorPool(c.device, pool, c.allocator);
-    for (detail::ComputePipeline* p : {&step[0][0], &step[0][1], &step[1][0], &step[1][1], &blocked, &disturb, &publish})
+    for (detail::ComputePipeline* p : {&step[0], &step[1], &blocked, &disturb, &publish})
       detail::destroy(c, *p);
     if (sampler != VK_NULL_HANDLE) c.vk.vkDestroySampler(c.device, sampler, c.allocator);
     for (detail::GpuImage* image : {&heights[0], &heights[1], &heights[2], &heights[3], &mask, &cellFactors, &surfaceImage, &blend})
@@ -531,15 +530,12 @@ Status WaveSim::State::createPipelines() {
   } else {
     // Without a sponge the factor variants serve only obstacles; with one, only they are needed.
     for (uint32_t factors = anySponge() ? 1 : 0; factors < 2; ++factors) {
-      for (uint32_t counting = 0; counting < 2; ++counting) {
-        WaveSpecialization variant = specialization;
-        variant.cellFactors = factors != 0 ? VK_TRUE : VK_FALSE;
-        variant.countNonFinite = counting != 0 ? VK_TRUE : VK_FALSE;
-        if (Status s = build("WaveSim step", spirv::wave_step_comp, stepBindings, sizeof(gpu::WaveStepConstants),
-                             variant, step[factors][counting]);
-            !s)
-          return s;
-      }
+      WaveSpecialization variant = specialization;
+      variant.cellFactors = factors != 0 ? VK_TRUE : VK_FALSE;
+      if (Status s = build("WaveSim step", spirv::wave_step_comp, stepBindings, sizeof(gpu::WaveStepConstants),
+                           variant, step[factors]);
+          !s)
+        return s;
     }
   }
 
@@ -864,9 +860,10 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
     // Each step reads what the previous one wrote and overwrites what it read.
     if (i > 0) detail::computeToComputeBarrier(vk, cmd);
     if (i < 2) {
-      const detail::ComputePipeline& pipeline = step[factors][i == 0 ? 1 : 0];
-      vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
-      if (i == 0) detail::pushConstants(*context, cmd, pipeline, constants);
+      const detail::ComputePipeline& pipeline = step[factors];
+      if (i == 0) vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline.pipeline);
+      constants.flags = i == 0 ? gpu::kWaveBlockFlagCount : 0u;
+      detail::pushConstants(*context, cmd, pipeline, constants);
     }
     vk.vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, stepLayoutSource().layout, 0, 1,
                                &stepSets[current], 0, nullptr);

@@ -47,20 +47,19 @@ GLINT_CONST uint kWaveSpecEdgeYMin = 6;
 GLINT_CONST uint kWaveSpecEdgeYMax = 7;
 GLINT_CONST uint kWaveSpecSpongeWidth = 8;
 GLINT_CONST uint kWaveSpecCellFactors = 9;  // the step reads the cell factor image (sponge, obstacles)
-GLINT_CONST uint kWaveSpecCountNonFinite = 10;
 
 struct WaveStepConstants {
   float courantSquared;          // k
   float dampingPerStep;          // d
   float murCoefficient;          // (C - 1) / (C + 1), C = sqrt(k)
   float murDiagonalCoefficient;  // the same with C / sqrt(2), for corners between two absorbing edges
+  uint flags;                    // kWaveBlockFlag* bits (the one-step pass reads kWaveBlockFlagCount only)
   // The blocked step (wave_step_blocked.comp) only:
   uint substeps;                 // steps this dispatch advances, 1..kWaveMaxSubsteps
-  uint flags;                    // kWaveBlockFlag* bits
   uint firstFootprint;           // footprints landed as the tile loads (kWaveBlockFlagFootprints)
   uint footprintCount;
 };
-GLINT_CONST uint kWaveBlockFlagCount = 1;       // count non-finite heights as the tile loads
+GLINT_CONST uint kWaveBlockFlagCount = 1;       // count non-finite heights (blocked: as the tile loads)
 GLINT_CONST uint kWaveBlockFlagFactors = 2;     // read the cell factor image
 GLINT_CONST uint kWaveBlockFlagPublish = 4;     // also write the published surface after the last substep
 GLINT_CONST uint kWaveBlockFlagFootprints = 8;  // add the queued footprints to h and h_prev first

@@ -15,17 +15,22 @@
 // The sponge factor and the obstacle mark come baked per cell in one image (see wave_disturb.glsl),
 // so a step pays one load for both instead of a mask load and the band distance math.
 layout(constant_id = kWaveSpecCellFactors) const bool kCellFactors = false;
-// Only the first step of a record counts non-finite heights: bad values enter h only between records
-// (disturbances, uploads, outside writes), and every step's output is finite, so the later steps of a
-// record would count nothing; skipping the test and its atomic there saved 0-15% of a step in glint-bench
-// runs (about 5%, within the machine's noise), at the price of a second pipeline per variant.
-layout(constant_id = kWaveSpecCountNonFinite) const bool kCountNonFinite = true;
 
 layout(binding = 0, r32f) uniform readonly image2D heightNow;
 layout(binding = 1, r32f) uniform image2D heightPrev;
 layout(binding = 2, r32f) uniform readonly image2D cellFactors;
 layout(binding = 3, std430) buffer Guard { uint nonFiniteCells; } guard;
 layout(push_constant) uniform Block { WaveStepConstants pc; };
+
+// Only the first step of a record counts non-finite heights: bad values enter h only between records
+// (disturbances, uploads, outside writes), and every step's output is finite, so the later steps of a
+// record would count nothing. A push-constant flag (a uniform branch) rather than a specialization
+// constant: a second pipeline per variant cost more at create time than the test costs per step.
+// Each invocation adds up its column's non-finite cells in a register and, when counting, makes one
+// atomic add at the end: a branch to an atomic at every cell made every step 15-20% slower on lavapipe,
+// even with the flag off.
+uint nonFiniteHere = 0u;
+void noteHeight(float h) { nonFiniteHere += waveFinite(h) ? 0u : 1u; }
 
 const bool kAbsXMin = kEdgeXMin == kWaveBoundaryAbsorbing;
 const bool kAbsXMax = kEdgeXMax == kWaveBoundaryAbsorbing;
@@ -42,7 +47,7 @@ int neighbourIndex(int i, int size, bool below, uint mode) {
 }
 
 float updateCell(ivec2 p, float hc, float down, float up) {
-  if (kCountNonFinite && !waveFinite(hc)) atomicAdd(guard.nonFiniteCells, 1u);
+  noteHeight(hc);
   float factor = cellFactor(p);
   if (factor < 0.0) return 0.0;  // an obstacle
   float hp = imageLoad(heightPrev, p).r;
@@ -63,7 +68,7 @@ float updateCell(ivec2 p, float hc, float down, float up) {
 
 void writeMurCell(ivec2 edge, float hIn, float inNew, float coefficient) {
   float hEdge = imageLoad(heightNow, edge).r;
-  if (kCountNonFinite && !waveFinite(hEdge)) atomicAdd(guard.nonFiniteCells, 1u);
+  noteHeight(hEdge);
   float value = 0.0;
   if (!(cellFactor(edge) < 0.0)) {
     value = hIn + coefficient * (inNew - hEdge);
@@ -109,4 +114,5 @@ void main() {
     imageStore(heightPrev, p, vec4(hn));
     writeMurCells(p, hc, hn);
   }
+  if ((pc.flags & kWaveBlockFlagCount) != 0u && nonFiniteHere != 0u) atomicAdd(guard.nonFiniteCells, nonFiniteHere);
 }
