@@ -2,7 +2,9 @@
 #include <glint/toksvig_mip_generator.h>
 #include <glint_shaders/toksvig_mips_per_level_comp.spv.h>
 #include <glint_shaders/toksvig_mips_single_pass_comp.spv.h>
+#include <glint_shaders/toksvig_mips_single_pass_normals_comp.spv.h>
 #include <glint_shaders/toksvig_mips_single_pass_packed_comp.spv.h>
+#include <glint_shaders/toksvig_mips_single_pass_packed_normals_comp.spv.h>
 
 #include <cmath>
 #include <cstdio>
@@ -562,9 +564,17 @@ Status ToksvigMipGenerator::State::createPipeline() {
   };
   detail::ComputePipelineDesc pipelineDesc;
   pipelineDesc.name = desc.path == MipPath::singlePass ? "Toksvig mips (single pass)" : "Toksvig mips (per level)";
-  pipelineDesc.spirv = packed                            ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_packed_comp)
-                       : desc.path == MipPath::singlePass ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_comp)
-                                                        : std::span<const uint32_t>(spirv::toksvig_mips_per_level_comp);
+  // The single pass comes in a normals-only build without the factor and alpha stores: lavapipe pays at
+  // create time for code behind a false specialization constant too.
+  const bool normalsOnly = !specialization.writeFactor && specialization.roughness == gpu::kToksvigRoughnessNone;
+  std::span<const uint32_t> shader = spirv::toksvig_mips_per_level_comp;
+  if (desc.path == MipPath::singlePass && packed)
+    shader = normalsOnly ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_packed_normals_comp)
+                        : std::span<const uint32_t>(spirv::toksvig_mips_single_pass_packed_comp);
+  else if (desc.path == MipPath::singlePass)
+    shader = normalsOnly ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_normals_comp)
+                        : std::span<const uint32_t>(spirv::toksvig_mips_single_pass_comp);
+  pipelineDesc.spirv = shader;
   pipelineDesc.bindings = bindings;
   pipelineDesc.pushConstantSize = sizeof(gpu::ToksvigMipConstants);
   pipelineDesc.specializationEntries = desc.path == MipPath::singlePass ? std::span(entries) : std::span(entries).first(3);

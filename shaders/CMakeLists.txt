@@ -23,4 +23,6 @@ glint_embed_shaders(
     toksvig_mips_per_level.comp
     toksvig_mips_single_pass.comp
     toksvig_mips_single_pass_packed.comp
+    toksvig_mips_single_pass_normals.comp
+    toksvig_mips_single_pass_packed_normals.comp
 )

@@ -1,5 +1,6 @@
 // The body of toksvig_mips_single_pass.comp and toksvig_mips_single_pass_packed.comp (which defines
-// GLINT_TOKSVIG_PACKED_SOURCE: host RGBA8 texels uploaded four to an RGBA32UI texel, see below).
+// GLINT_TOKSVIG_PACKED_SOURCE: host RGBA8 texels uploaded four to an RGBA32UI texel, see below), and of
+// their _normals builds (GLINT_TOKSVIG_NORMALS_ONLY, see GLINT_STORES_FACTOR).
 #ifndef GLINT_TOKSVIG_MIPS_SINGLE_PASS_GLSL
 #define GLINT_TOKSVIG_MIPS_SINGLE_PASS_GLSL
 
@@ -100,13 +101,26 @@ uint edgeRow(uint level, uint x, uint k) { return edgeOffset(level) + 2u * virtu
     GLINT_STORE_CASE(images, 15, value)                                                                     \
   }
 
+// Which outputs the stores may write. Built twice: with GLINT_TOKSVIG_NORMALS_ONLY (no factor chain, no
+// roughness) the SPIR-V holds no factor or alpha store at all. Code behind a false specialization
+// constant is not free on lavapipe: it translates and processes the whole module at pipeline creation
+// before it folds the constants, and the normals-only build made the first generator's pipeline about
+// a third cheaper to create (README, Performance).
+#ifdef GLINT_TOKSVIG_NORMALS_ONLY
+#define GLINT_STORES_FACTOR false
+#define GLINT_STORES_ALPHA false
+#else
+#define GLINT_STORES_FACTOR kWriteFactor
+#define GLINT_STORES_ALPHA (kRoughness != kToksvigRoughnessNone)
+#endif
+
 // The images are indexed by constants only (a switch): dynamic indexing of storage image arrays is a
 // device feature glint does not ask for.
 void storeLevel(uint level, uvec2 p, vec4 mean) {
   ivec2 q = ivec2(p);
   GLINT_STORE(normalMips, normalTexel(mean))
-  if (kWriteFactor) { GLINT_STORE(factorMips, factorTexel(mean)) }
-  if (kRoughness != kToksvigRoughnessNone) { GLINT_STORE(alphaMips, alphaTexel(mean)) }
+  if (GLINT_STORES_FACTOR) { GLINT_STORE(factorMips, factorTexel(mean)) }
+  if (GLINT_STORES_ALPHA) { GLINT_STORE(alphaMips, alphaTexel(mean)) }
 }
 
 // Stores with a constant level: the image is picked at compile time. Every call of a function is
@@ -117,8 +131,8 @@ void storeLevel(uint level, uvec2 p, vec4 mean) {
     ivec2 q_ = ivec2(p);                                                            \
     vec4 mean_ = (mean);                                                            \
     imageStore(normalMips[L], q_, normalTexel(mean_));                              \
-    if (kWriteFactor) imageStore(factorMips[L], q_, factorTexel(mean_));            \
-    if (kRoughness != kToksvigRoughnessNone) imageStore(alphaMips[L], q_, alphaTexel(mean_)); \
+    if (GLINT_STORES_FACTOR) imageStore(factorMips[L], q_, factorTexel(mean_));     \
+    if (GLINT_STORES_ALPHA) imageStore(alphaMips[L], q_, alphaTexel(mean_));        \
   }
 
 // A virtual texel's sum, from the tile that holds it: true when the real texel is wholly this virtual
