@@ -6,6 +6,7 @@
 #include <glint_shaders/wave_publish_comp.spv.h>
 #include <glint_shaders/wave_step_blocked_comp.spv.h>
 #include <glint_shaders/wave_step_comp.spv.h>
+#include <glint_shaders/wave_step_no_absorbing_comp.spv.h>
 
 #include <algorithm>
 #include <cmath>
@@ -529,10 +530,16 @@ Status WaveSim::State::createPipelines() {
       return s;
   } else {
     // Without a sponge the factor variants serve only obstacles; with one, only they are needed.
+    // The build without Mur's edge writes when no edge is absorbing: smaller to create (wave_step.glsl).
+    const WaveEdges& e = desc.edges;
+    const bool absorbing = e.xMin == WaveBoundary::absorbing || e.xMax == WaveBoundary::absorbing ||
+                           e.yMin == WaveBoundary::absorbing || e.yMax == WaveBoundary::absorbing;
+    const std::span<const uint32_t> stepShader =
+        absorbing ? std::span<const uint32_t>(spirv::wave_step_comp) : std::span<const uint32_t>(spirv::wave_step_no_absorbing_comp);
     for (uint32_t factors = anySponge() ? 1 : 0; factors < 2; ++factors) {
       WaveSpecialization variant = specialization;
       variant.cellFactors = factors != 0 ? VK_TRUE : VK_FALSE;
-      if (Status s = build("WaveSim step", spirv::wave_step_comp, stepBindings, sizeof(gpu::WaveStepConstants),
+      if (Status s = build("WaveSim step", stepShader, stepBindings, sizeof(gpu::WaveStepConstants),
                            variant, step[factors]);
           !s)
         return s;

@@ -6,6 +6,7 @@ glint_embed_shaders(
   SOURCES
     self_test.comp
     wave_step.comp
+    wave_step_no_absorbing.comp
     wave_disturb.comp
     wave_disturb_blend_r16f.comp
     wave_disturb_blend_rgba16f.comp
