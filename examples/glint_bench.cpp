@@ -451,8 +451,10 @@ int main(int argc, char** argv) {
       return c;
     }();
     {
-      // Each object's create() is timed on the thread that runs it; with two threads, the WaveSim is
-      // created on this one while a second creates the Toksvig generator and the LUT baker.
+      // Each object's create() is timed on the thread that runs it; with two threads, a second thread
+      // creates the WaveSim while this one creates the Toksvig generator and the LUT baker. The longer job
+      // runs here because a new thread's malloc arena starts empty and every page it grows faults: the
+      // other way round, the objects took 49-54 ms instead of 43-47 (README, Performance).
       startup.threads = options.startupThreads;
       std::optional<glint::WaveSim> simSlot;
       std::optional<glint::ToksvigMipGenerator> mips;
@@ -485,13 +487,13 @@ int main(int argc, char** argv) {
         std::exception_ptr failure;
         std::thread second([&] {
           try {
-            createToksvigAndLut();
+            createWaveSim();
           } catch (...) {
             failure = std::current_exception();
           }
         });
         try {
-          createWaveSim();
+          createToksvigAndLut();
         } catch (...) {
           second.join();
           throw;
@@ -525,10 +527,10 @@ int main(int argc, char** argv) {
                   startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs, startup.totalMs(),
                   startup.pipelines, startup.pipelineMs, startup.firstUseMs);
     else
-      std::printf("start-up on 2 threads: Context %.2f ms + %.2f ms for the objects (one thread: WaveSim 128^2 %.2f; the other: "
-                  "ToksvigMipGenerator 256^2 %.2f + SpecularLutBaker %.2f) = %.2f ms; %u vkCreateComputePipelines took %.2f ms "
+      std::printf("start-up on 2 threads: Context %.2f ms + %.2f ms for the objects (this thread: ToksvigMipGenerator 256^2 %.2f + "
+                  "SpecularLutBaker %.2f; a second: WaveSim 128^2 %.2f) = %.2f ms; %u vkCreateComputePipelines took %.2f ms "
                   "summed over the threads (first use of all three: %.1f ms more)\n",
-                  startup.contextMs, startup.objectsMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs,
+                  startup.contextMs, startup.objectsMs, startup.toksvigMs, startup.specularMs, startup.waveSimMs,
                   startup.totalMs(), startup.pipelines, startup.pipelineMs, startup.firstUseMs);
     std::printf("  WaveSim 128^2 (substepsPerDispatch = %u) made %u pipelines in %.2f ms%s\n", substeps,
                 startup.wavePipelines, startup.wavePipelineMs, waveOnly ? " (--wave-only: no Toksvig or LUT objects)" : "");

@@ -35,8 +35,8 @@ inline ParseOutcome parseBenchArguments(const std::vector<std::string>& argument
                "set MESA_SHADER_CACHE_DISABLE=true before creating the device, so that first use pays the driver's "
                "shader compile as on a fresh machine (Mesa drivers such as lavapipe)");
   app.add_option("--startup-threads", o.startupThreads,
-                 "threads that create the start-up objects: 1 (one after another, the default) or 2 (WaveSim on one, "
-                 "ToksvigMipGenerator and SpecularLutBaker on the other, at once, as an engine's job system would)")
+                 "threads that create the start-up objects: 1 (one after another, the default) or 2 (WaveSim on a second "
+                 "thread while ToksvigMipGenerator and SpecularLutBaker are made on the first, as an engine's job system would)")
       ->check(CLI::Range(1u, 2u));
   app.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
   app.add_option("--only", o.only, "what to time: all, toksvig (start-up, mip chains and LUT only) or startup")
