@@ -6,6 +6,7 @@ glint_embed_shaders(
   SOURCES
     self_test.comp
     wave_step.comp
+    wave_step_no_absorbing.comp
     wave_disturb.comp
     wave_disturb_blend_r16f.comp
     wave_disturb_blend_rgba16f.comp
@@ -23,4 +24,6 @@ glint_embed_shaders(
     toksvig_mips_per_level.comp
     toksvig_mips_single_pass.comp
     toksvig_mips_single_pass_packed.comp
+    toksvig_mips_single_pass_normals.comp
+    toksvig_mips_single_pass_packed_normals.comp
 )
