@@ -103,9 +103,8 @@ uint edgeRow(uint level, uint x, uint k) { return edgeOffset(level) + 2u * virtu
 
 // Which outputs the stores may write. Built twice: with GLINT_TOKSVIG_NORMALS_ONLY (no factor chain, no
 // roughness) the SPIR-V holds no factor or alpha store at all. Code behind a false specialization
-// constant is not free on lavapipe: it translates and processes the whole module at pipeline creation
-// before it folds the constants, and the normals-only build made the first generator's pipeline about
-// a third cheaper to create (README, Performance).
+// constant is not free on lavapipe at pipeline creation: the normals-only build made the first
+// generator's pipeline about a third cheaper to create (README, Performance).
 #ifdef GLINT_TOKSVIG_NORMALS_ONLY
 #define GLINT_STORES_FACTOR false
 #define GLINT_STORES_ALPHA false

@@ -35,9 +35,9 @@ layout(push_constant) uniform Block { WaveStepConstants pc; };
 uint nonFiniteHere = 0u;
 void noteHeight(float h) { nonFiniteHere += waveFinite(h) ? 0u : 1u; }
 
-// Code behind a false specialization constant is not free on lavapipe: it translates and processes the
-// whole module at pipeline creation before it folds the constants. Mur's edge writes are eight sites
-// in every row of the unrolled column, so descriptions without an absorbing edge use a build without them.
+// Code behind a false specialization constant is not free on lavapipe at pipeline creation, and Mur's
+// edge writes are eight sites in every row of the unrolled column: descriptions without an absorbing
+// edge use a build without them, which creates about a quarter faster (README, Performance).
 #ifdef GLINT_WAVE_NO_ABSORBING
 const bool kAbsXMin = false, kAbsXMax = false, kAbsYMin = false, kAbsYMax = false;
 #else
