@@ -455,7 +455,7 @@ int main(int argc, char** argv) {
       // creates the WaveSim while this one creates the Toksvig generator and the LUT baker. The longer job
       // runs here because a new thread's malloc arena starts empty and every page it grows faults: the
       // other way round, the objects took 49-54 ms instead of 43-47 (README, Performance).
-      startup.threads = options.startupThreads;
+      startup.threads = waveOnly ? 1 : options.startupThreads;  // --wave-only makes one object
       std::optional<glint::WaveSim> simSlot;
       std::optional<glint::ToksvigMipGenerator> mips;
       std::optional<glint::SpecularLutBaker> lut;

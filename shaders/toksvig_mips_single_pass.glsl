@@ -87,8 +87,9 @@ uint edgeColumn(uint level, uint k, uint y) { return edgeOffset(level) + 2u * y 
 // Row k, virtual column x.
 uint edgeRow(uint level, uint x, uint k) { return edgeOffset(level) + 2u * virtualSize(pc.height, level) + k * virtualSize(pc.width, level) + x; }
 
-// The last workgroup stores tile levels (1..6) only for their edge texels, which power-of-two maps have
-// none of (kTileEdges false): then those cases compile to nothing.
+// The last workgroup stores tile levels (1..6) only for their edge texels, which maps without tile
+// edges (kTileEdges false: power-of-two maps among others) have none of: then those cases compile to
+// nothing.
 #define GLINT_STORE_CASE(images, i, value) \
   case i: if (i < kLevelCount && (kTileEdges || i > kToksvigMipTileLevels)) imageStore(images[i], q, value); break;
 #define GLINT_STORE(images, value)                                                                          \

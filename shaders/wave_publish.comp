@@ -20,7 +20,7 @@ float heightNeighbour(ivec2 p) {
 }
 
 void main() {
-  // As in wave_step.comp, each invocation writes a column of kWaveStepRows cells; column[j] holds the
+  // As in wave_step.glsl, each invocation writes a column of kWaveStepRows cells; column[j] holds the
   // height at row y0 - 1 + j as heightNeighbour would read it, so the vertical slopes reuse loads.
   const int x = int(gl_GlobalInvocationID.x);
   const int y0 = int(gl_GlobalInvocationID.y) * int(kWaveStepRows);

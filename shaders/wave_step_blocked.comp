@@ -11,11 +11,11 @@
 // Each substep recomputes a ring one cell narrower than the one before, so after s substeps the cells
 // at least s from the loaded border hold exact values: a halo of `substeps` cells leaves the tile exact,
 // one more cell leaves its neighbours exact too, which publishing (the slopes) needs. Every cell is
-// computed by the operations of wave_step.comp in the same order (so the results are the one-step
+// computed by the operations of wave_step.glsl in the same order (so the results are the one-step
 // path's, bit for bit): beyond a reflective, sponge, absorbing or fixed edge no cell is loaded and the
-// edge rule supplies the neighbour as wave_step.comp does; along a periodic axis the halo holds the
+// edge rule supplies the neighbour as wave_step.glsl does; along a periodic axis the halo holds the
 // wrapped cells, which evolve exactly as the cells they copy. Absorbing edge cells are written by
-// their inward neighbour (Mur), as in wave_step.comp.
+// their inward neighbour (Mur), as in wave_step.glsl.
 //
 // Optional, by pc.flags: count non-finite heights of the tile as it loads (the first dispatch of a
 // record), land the queued footprints (drops, bodies) as it loads (as wave_disturb.glsl adds them),

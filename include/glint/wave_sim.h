@@ -113,7 +113,8 @@ struct WaveSimDesc {
   // are never computed but supplied by the edge rule (periodic: the wrapped cells themselves). A
   // record of n steps takes ceil(n / limit) dispatches of nearly equal length. On a device without
   // enough shared memory, 2..4 is an error (missingFeature). Only the pipelines a description needs
-  // are compiled: one step pipeline with blocking, two or four without.
+  // are compiled: one step pipeline with blocking; without it, one with a sponge edge and two
+  // otherwise (with and without obstacles).
   uint32_t substepsPerDispatch = 0;
 };
 
