@@ -3,8 +3,10 @@
 #include <glint_shaders/toksvig_mips_per_level_comp.spv.h>
 #include <glint_shaders/toksvig_mips_single_pass_comp.spv.h>
 #include <glint_shaders/toksvig_mips_single_pass_normals_comp.spv.h>
+#include <glint_shaders/toksvig_mips_single_pass_normals_no_edges_comp.spv.h>
 #include <glint_shaders/toksvig_mips_single_pass_packed_comp.spv.h>
 #include <glint_shaders/toksvig_mips_single_pass_packed_normals_comp.spv.h>
+#include <glint_shaders/toksvig_mips_single_pass_packed_normals_no_edges_comp.spv.h>
 
 #include <cmath>
 #include <cstdio>
@@ -564,16 +566,20 @@ Status ToksvigMipGenerator::State::createPipeline() {
   };
   detail::ComputePipelineDesc pipelineDesc;
   pipelineDesc.name = desc.path == MipPath::singlePass ? "Toksvig mips (single pass)" : "Toksvig mips (per level)";
-  // The single pass comes in a normals-only build without the factor and alpha stores: lavapipe pays at
-  // create time for code behind a false specialization constant too.
+  // The single pass comes in normals-only builds without the factor and alpha stores, with and without
+  // the tile-edge code: lavapipe pays at create time for code behind a false specialization constant too.
   const bool normalsOnly = !specialization.writeFactor && specialization.roughness == gpu::kToksvigRoughnessNone;
-  std::span<const uint32_t> shader = spirv::toksvig_mips_per_level_comp;
+  const bool edges = specialization.tileEdges != VK_FALSE;
+  using Spirv = std::span<const uint32_t>;
+  Spirv shader = spirv::toksvig_mips_per_level_comp;
   if (desc.path == MipPath::singlePass && packed)
-    shader = normalsOnly ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_packed_normals_comp)
-                        : std::span<const uint32_t>(spirv::toksvig_mips_single_pass_packed_comp);
+    shader = !normalsOnly ? Spirv(spirv::toksvig_mips_single_pass_packed_comp)
+             : edges      ? Spirv(spirv::toksvig_mips_single_pass_packed_normals_comp)
+                          : Spirv(spirv::toksvig_mips_single_pass_packed_normals_no_edges_comp);
   else if (desc.path == MipPath::singlePass)
-    shader = normalsOnly ? std::span<const uint32_t>(spirv::toksvig_mips_single_pass_normals_comp)
-                        : std::span<const uint32_t>(spirv::toksvig_mips_single_pass_comp);
+    shader = !normalsOnly ? Spirv(spirv::toksvig_mips_single_pass_comp)
+             : edges      ? Spirv(spirv::toksvig_mips_single_pass_normals_comp)
+                          : Spirv(spirv::toksvig_mips_single_pass_normals_no_edges_comp);
   pipelineDesc.spirv = shader;
   pipelineDesc.bindings = bindings;
   pipelineDesc.pushConstantSize = sizeof(gpu::ToksvigMipConstants);

@@ -26,4 +26,6 @@ glint_embed_shaders(
     toksvig_mips_single_pass_packed.comp
     toksvig_mips_single_pass_normals.comp
     toksvig_mips_single_pass_packed_normals.comp
+    toksvig_mips_single_pass_normals_no_edges.comp
+    toksvig_mips_single_pass_packed_normals_no_edges.comp
 )

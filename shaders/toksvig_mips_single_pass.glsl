@@ -1,6 +1,7 @@
 // The body of toksvig_mips_single_pass.comp and toksvig_mips_single_pass_packed.comp (which defines
-// GLINT_TOKSVIG_PACKED_SOURCE: host RGBA8 texels uploaded four to an RGBA32UI texel, see below), and of
-// their _normals builds (GLINT_TOKSVIG_NORMALS_ONLY, see GLINT_STORES_FACTOR).
+// GLINT_TOKSVIG_PACKED_SOURCE: host RGBA8 texels uploaded four to an RGBA32UI texel, see below), of
+// their _normals builds (GLINT_TOKSVIG_NORMALS_ONLY, see GLINT_STORES_FACTOR) and of those builds'
+// _no_edges versions (GLINT_TOKSVIG_NO_TILE_EDGES, see kTileEdges).
 #ifndef GLINT_TOKSVIG_MIPS_SINGLE_PASS_GLSL
 #define GLINT_TOKSVIG_MIPS_SINGLE_PASS_GLSL
 
@@ -42,7 +43,14 @@ layout(constant_id = 4) const uint kSide = 16u;  // 64 / (4 kBlocks), the workgr
 // level (1..6) has a last column or row that takes a virtual texel from beyond its tile (never for a
 // power-of-two map; then the edge lists are never written or read).
 layout(constant_id = 5) const uint kLevelCount = kToksvigMipMaxLevels;
-layout(constant_id = 6) const bool kTileEdges = true;
+layout(constant_id = 6) const bool kTileEdgesConstant = true;
+// The _no_edges builds (GLINT_TOKSVIG_NO_TILE_EDGES), for maps without tile edges, hold none of the
+// edge-list code: like the normals-only builds, they are cheaper for lavapipe to create.
+#ifdef GLINT_TOKSVIG_NO_TILE_EDGES
+const bool kTileEdges = false;
+#else
+#define kTileEdges kTileEdgesConstant
+#endif
 layout(local_size_x_id = 4, local_size_y_id = 4) in;
 
 // The tile's sums of levels 2..5 (those above the invocations' own), rows of 16, 8, 4 and 2.

@@ -259,6 +259,24 @@ TEST_CASE("GPU levels at odd sizes are brute-force averages of the base texels t
     }
 }
 
+TEST_CASE("the normals-only single pass matches the reference with and without tile edges", "[toksvig][gpu]") {
+  test::GpuTest gpu;
+  // No factor chain and no roughness: the generator picks the normals-only builds, with the tile-edge
+  // code for sizes that have edges (7 x 3, 65 x 63, 129 x 257) and without it for those that have none
+  // (1 x 1, 64 x 64, 256 x 128); packed host texels (RGBA8) and sampled ones (RGBA16F).
+  const Size sizes[] = {Size{1, 1}, Size{7, 3}, Size{64, 64}, Size{65, 63}, Size{129, 257}, Size{256, 128}};
+  for (NormalEncoding encoding : {NormalEncoding::rgba8Unorm, NormalEncoding::rgba16Float})
+    for (Size size : sizes) {
+      INFO(toString(encoding) << ", " << size.width << " x " << size.height);
+      const ToksvigMipGeneratorDesc desc = hostDesc(size.width, size.height, encoding, MipPath::singlePass);
+      REQUIRE(desc.exponent == 0.0f);
+      REQUIRE(desc.roughness == RoughnessSource::none);
+      const std::vector<std::byte> pixels =
+          test::encodeNormals(test::bumpyNormals(size.width, size.height, size.width * 17 + size.height), encoding);
+      runAndCompare(desc, pixels);
+    }
+}
+
 TEST_CASE("every encoding and green convention decodes on the GPU as in the reference", "[toksvig][gpu]") {
   test::GpuTest gpu;
   const NormalEncoding encodings[] = {NormalEncoding::rgba8Unorm, NormalEncoding::rgb8Unorm,   NormalEncoding::rg8Unorm,
