@@ -568,19 +568,17 @@ Status ToksvigMipGenerator::State::createPipeline() {
   pipelineDesc.name = desc.path == MipPath::singlePass ? "Toksvig mips (single pass)" : "Toksvig mips (per level)";
   // The single pass comes in normals-only builds without the factor and alpha stores, with and without
   // the tile-edge code: lavapipe pays at create time for code behind a false specialization constant too.
-  const bool normalsOnly = !specialization.writeFactor && specialization.roughness == gpu::kToksvigRoughnessNone;
-  const bool edges = specialization.tileEdges != VK_FALSE;
   using Spirv = std::span<const uint32_t>;
-  Spirv shader = spirv::toksvig_mips_per_level_comp;
-  if (desc.path == MipPath::singlePass && packed)
-    shader = !normalsOnly ? Spirv(spirv::toksvig_mips_single_pass_packed_comp)
-             : edges      ? Spirv(spirv::toksvig_mips_single_pass_packed_normals_comp)
-                          : Spirv(spirv::toksvig_mips_single_pass_packed_normals_no_edges_comp);
-  else if (desc.path == MipPath::singlePass)
-    shader = !normalsOnly ? Spirv(spirv::toksvig_mips_single_pass_comp)
-             : edges      ? Spirv(spirv::toksvig_mips_single_pass_normals_comp)
-                          : Spirv(spirv::toksvig_mips_single_pass_normals_no_edges_comp);
-  pipelineDesc.spirv = shader;
+  // [packed][every output, normals only, normals only without tile edges]
+  const Spirv singlePassBuilds[2][3] = {
+      {spirv::toksvig_mips_single_pass_comp, spirv::toksvig_mips_single_pass_normals_comp,
+       spirv::toksvig_mips_single_pass_normals_no_edges_comp},
+      {spirv::toksvig_mips_single_pass_packed_comp, spirv::toksvig_mips_single_pass_packed_normals_comp,
+       spirv::toksvig_mips_single_pass_packed_normals_no_edges_comp}};
+  const bool normalsOnly = !specialization.writeFactor && specialization.roughness == gpu::kToksvigRoughnessNone;
+  const uint32_t build = !normalsOnly ? 0 : specialization.tileEdges != VK_FALSE ? 1 : 2;
+  pipelineDesc.spirv = desc.path == MipPath::singlePass ? singlePassBuilds[packed ? 1 : 0][build]
+                                                        : Spirv(spirv::toksvig_mips_per_level_comp);
   pipelineDesc.bindings = bindings;
   pipelineDesc.pushConstantSize = sizeof(gpu::ToksvigMipConstants);
   pipelineDesc.specializationEntries = desc.path == MipPath::singlePass ? std::span(entries) : std::span(entries).first(3);

@@ -355,12 +355,11 @@ struct WaveSim::State {
   bool maskChanged = false;  // the next record zeroes obstacle cells over the whole grid
   bool factorsDirty = true;  // the cell factor image needs baking (at the first record and after a mask change)
 
-  bool anySponge() const {
+  bool anyEdge(WaveBoundary mode) const {
     const WaveEdges& e = desc.edges;
-    return e.xMin == WaveBoundary::sponge || e.xMax == WaveBoundary::sponge || e.yMin == WaveBoundary::sponge ||
-           e.yMax == WaveBoundary::sponge;
+    return e.xMin == mode || e.xMax == mode || e.yMin == mode || e.yMax == mode;
   }
-  bool useFactors() const { return obstaclesActive || anySponge(); }
+  bool useFactors() const { return obstaclesActive || anyEdge(WaveBoundary::sponge); }
 
   size_t cells() const { return size_t(desc.width) * desc.height; }
 
@@ -531,12 +530,10 @@ Status WaveSim::State::createPipelines() {
   } else {
     // Without a sponge the factor variants serve only obstacles; with one, only they are needed.
     // The build without Mur's edge writes when no edge is absorbing: smaller to create (wave_step.glsl).
-    const WaveEdges& e = desc.edges;
-    const bool absorbing = e.xMin == WaveBoundary::absorbing || e.xMax == WaveBoundary::absorbing ||
-                           e.yMin == WaveBoundary::absorbing || e.yMax == WaveBoundary::absorbing;
-    const std::span<const uint32_t> stepShader =
-        absorbing ? std::span<const uint32_t>(spirv::wave_step_comp) : std::span<const uint32_t>(spirv::wave_step_no_absorbing_comp);
-    for (uint32_t factors = anySponge() ? 1 : 0; factors < 2; ++factors) {
+    const std::span<const uint32_t> stepShader = anyEdge(WaveBoundary::absorbing)
+                                                     ? std::span<const uint32_t>(spirv::wave_step_comp)
+                                                     : std::span<const uint32_t>(spirv::wave_step_no_absorbing_comp);
+    for (uint32_t factors = anyEdge(WaveBoundary::sponge) ? 1 : 0; factors < 2; ++factors) {
       WaveSpecialization variant = specialization;
       variant.cellFactors = factors != 0 ? VK_TRUE : VK_FALSE;
       if (Status s = build("WaveSim step", stepShader, stepBindings, sizeof(gpu::WaveStepConstants),

@@ -110,8 +110,8 @@ uint edgeRow(uint level, uint x, uint k) { return edgeOffset(level) + 2u * virtu
     GLINT_STORE_CASE(images, 15, value)                                                                     \
   }
 
-// Which outputs the stores may write. Built twice: with GLINT_TOKSVIG_NORMALS_ONLY (no factor chain, no
-// roughness) the SPIR-V holds no factor or alpha store at all. Code behind a false specialization
+// Which outputs the stores may write. In the _normals builds (GLINT_TOKSVIG_NORMALS_ONLY: no factor
+// chain, no roughness) the SPIR-V holds no factor or alpha store at all. Code behind a false specialization
 // constant is not free on lavapipe at pipeline creation: the normals-only build made the first
 // generator's pipeline about a third cheaper to create (README, Performance).
 #ifdef GLINT_TOKSVIG_NORMALS_ONLY

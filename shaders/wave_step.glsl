@@ -27,8 +27,8 @@ layout(push_constant) uniform Block { WaveStepConstants pc; };
 
 // Only the first step of a record counts non-finite heights: bad values enter h only between records
 // (disturbances, uploads, outside writes), and every step's output is finite, so the later steps of a
-// record would count nothing. A push-constant flag (a uniform branch) rather than a specialization
-// constant: a second pipeline per variant cost more at create time than the test costs per step.
+// record would count nothing. A push-constant flag rather than a specialization constant: a second
+// pipeline per variant cost more at create time than the test costs per step.
 // Each invocation adds up its column's non-finite cells in a register and, when counting, makes one
 // atomic add at the end: a branch to an atomic at every cell made every step 15-20% slower on lavapipe,
 // even with the flag off.
