@@ -483,7 +483,7 @@ int main(int argc, char** argv) {
         startup.specularBytes = liveBytes - before;
       };
       const Clock::time_point objectsStart = Clock::now();
-      if (startup.threads == 2 && !waveOnly) {
+      if (startup.threads == 2) {
         std::exception_ptr failure;
         std::thread second([&] {
           try {
