@@ -1,6 +1,12 @@
 // Constants and push-constant layouts shared by glint's C++ and its GLSL, so the two cannot drift.
 // Included by C++ (inside namespace glint::gpu) and by GLSL (GL_GOOGLE_include_directive).
 // Only scalars (float, int, uint) in push-constant structs: they have the same layout on both sides.
+// GLSL reads a push-constant block once, into a private copy named pc at the top of main:
+//   layout(push_constant) uniform Block { WaveStepConstants pushed; };
+//   WaveStepConstants pc;  // main: pc = pushed;
+// lavapipe fetches each push-constant read lane by lane with a bounds check, and a read inside a
+// per-texel function was repeated at every texel (seen in the JIT code; our reading is that the stores
+// in between keep LLVM from reusing the value). The copy made the 2048^2 Toksvig chain about 8% faster.
 #ifndef GLINT_SHADER_INTERFACE_H
 #define GLINT_SHADER_INTERFACE_H
 

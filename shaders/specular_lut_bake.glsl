@@ -8,9 +8,11 @@ layout(local_size_x = kSpecularLutGroupSize, local_size_y = kSpecularLutGroupSiz
 // kSpecularLutLayoutSeed or kSpecularLutLayoutWarped, fixed when the pipeline is created.
 layout(constant_id = 0) const uint kLayout = kSpecularLutLayoutSeed;
 layout(binding = 0, GLINT_LUT_FORMAT) uniform writeonly image2DArray table;
-layout(push_constant) uniform Block { SpecularLutBakeConstants pc; };
+layout(push_constant) uniform Block { SpecularLutBakeConstants pushed; };
+SpecularLutBakeConstants pc;  // = pushed, read once at the top of main (shader_interface.h says why)
 
 void main() {
+  pc = pushed;
   uvec2 p = gl_GlobalInvocationID.xy;
   if (p.x >= pc.width || p.y >= pc.height) return;
   // Texel centres on the end points: texel (i, j) stands for (i / (W-1), j / (H-1)).

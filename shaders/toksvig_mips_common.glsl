@@ -15,7 +15,8 @@ layout(constant_id = 0) const uint kDecode = kToksvigDecodeUnormXyz;
 layout(constant_id = 1) const uint kRoughness = kToksvigRoughnessNone;
 layout(constant_id = 2) const bool kWriteFactor = false;
 
-layout(push_constant) uniform Block { ToksvigMipConstants pc; };
+layout(push_constant) uniform Block { ToksvigMipConstants pushed; };
+ToksvigMipConstants pc;  // = pushed, read once at the top of main (shader_interface.h says why)
 
 uint mipSize(uint size, uint level) { return max(size >> level, 1u); }
 

@@ -20,6 +20,7 @@ vec4 child(uint level, uvec2 c) {
 }
 
 void main() {
+  pc = pushed;
   uvec2 p = gl_GlobalInvocationID.xy;
   uint level = pc.level;
   uvec2 size = uvec2(mipSize(pc.width, level), mipSize(pc.height, level));

@@ -287,6 +287,7 @@ vec4 baseBlock(uvec2 at) {
 #endif
 
 void main() {
+  pc = pushed;
   uvec2 tile = gl_WorkGroupID.xy;
   uvec2 t = gl_LocalInvocationID.xy;
   uvec2 origin = tile * kToksvigMipTileSize + t * (4u * kBlocks);

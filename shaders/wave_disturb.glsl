@@ -18,7 +18,8 @@ layout(constant_id = kWaveSpecSpongeWidth) const int kSpongeWidth = 1;
 #ifdef GLINT_WAVE_BLEND_FORMAT
 layout(binding = 5, GLINT_WAVE_BLEND_FORMAT) uniform image2D blend;
 #endif
-layout(push_constant) uniform Block { WaveDisturbConstants pc; };
+layout(push_constant) uniform Block { WaveDisturbConstants pushed; };
+WaveDisturbConstants pc;  // = pushed, read once at the top of main (shader_interface.h says why)
 
 float footprintValue(WaveFootprintData f, vec2 centre) {
   float dx = centre.x - f.x;
@@ -47,6 +48,7 @@ float spongeFactor(ivec2 p) {
 }
 
 void main() {
+  pc = pushed;
   ivec2 local = ivec2(gl_GlobalInvocationID.xy);
   if (local.x >= int(pc.sizeX) || local.y >= int(pc.sizeY)) return;
   ivec2 p = ivec2(pc.originX, pc.originY) + local;

@@ -23,7 +23,8 @@ layout(binding = 0, r32f) uniform readonly image2D heightNow;
 layout(binding = 1, r32f) uniform image2D heightPrev;
 layout(binding = 2, r32f) uniform readonly image2D cellFactors;
 layout(binding = 3, std430) buffer Guard { uint nonFiniteCells; } guard;
-layout(push_constant) uniform Block { WaveStepConstants pc; };
+layout(push_constant) uniform Block { WaveStepConstants pushed; };
+WaveStepConstants pc;  // = pushed, read once at the top of main (shader_interface.h says why)
 
 // Only the first step of a record counts non-finite heights: bad values enter h only between records
 // (disturbances, uploads, outside writes), and every step's output is finite, so the later steps of a
@@ -103,6 +104,7 @@ void writeMurCells(ivec2 p, float hc, float hn) {
 }
 
 void main() {
+  pc = pushed;
   const int x = int(gl_GlobalInvocationID.x);
   const int y0 = int(gl_GlobalInvocationID.y) * int(kWaveStepRows);
   if (x >= kWidth || y0 >= kHeight) return;

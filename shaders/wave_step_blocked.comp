@@ -29,7 +29,8 @@ layout(binding = 4, r32f) uniform writeonly image2D outNow;
 layout(binding = 5, r32f) uniform writeonly image2D outPrev;
 layout(binding = 6, rgba16f) uniform writeonly image2D surface;
 layout(binding = 7, std430) readonly buffer Footprints { WaveFootprintData footprints[]; };
-layout(push_constant) uniform Block { WaveStepConstants pc; };
+layout(push_constant) uniform Block { WaveStepConstants pushed; };
+WaveStepConstants pc;  // = pushed, read once at the top of main (shader_interface.h says why)
 
 const int kTile = int(kWaveBlockTile);
 const int kSide = int(kWaveBlockSide);
@@ -88,6 +89,7 @@ void writeMurCell(int now, int next, int edge, float hIn, float inNew, float coe
 float clean(float value) { return waveFinite(value) ? value : 0.0; }
 
 void main() {
+  pc = pushed;
   const bool publish = (pc.flags & kWaveBlockFlagPublish) != 0u;
   const bool useFactors = (pc.flags & kWaveBlockFlagFactors) != 0u;
   const bool count = (pc.flags & kWaveBlockFlagCount) != 0u;
