@@ -148,13 +148,14 @@ uint32_t decodeMode(NormalEncoding encoding) {
 
 uint32_t virtualSize(uint32_t size, uint32_t level) { return (size + (1u << level) - 1u) >> level; }
 
-// vec4 slots of the single pass's scratch buffer after its 16-byte header: the tiles' level-6 sums,
-// levels 7.. of the virtual pyramid, and the edge lists of levels 1..6 (toksvig_mips_single_pass.comp).
+// vec4 slots of the single pass's scratch buffer after its 16-byte header: the tiles' level-6 sums, the
+// level-7 sums (levels 8 and up reuse these two regions in turn), and the edge lists of levels 1..6
+// (toksvig_mips_single_pass.glsl).
 VkDeviceSize singlePassScratchBytes(uint32_t width, uint32_t height, uint32_t levels) {
+  constexpr uint32_t kAbove = gpu::kToksvigMipTileLevels + 1;
   VkDeviceSize slots = VkDeviceSize(virtualSize(width, gpu::kToksvigMipTileLevels)) *
                        virtualSize(height, gpu::kToksvigMipTileLevels);
-  for (uint32_t level = gpu::kToksvigMipTileLevels + 1; level < levels; ++level)
-    slots += VkDeviceSize(virtualSize(width, level)) * virtualSize(height, level);
+  if (levels > kAbove) slots += VkDeviceSize(reference::mipSize(width, kAbove)) * reference::mipSize(height, kAbove);
   for (uint32_t level = 1; level <= gpu::kToksvigMipTileLevels; ++level)
     slots += 2 * (VkDeviceSize(virtualSize(width, level)) + virtualSize(height, level));
   return 16 + slots * 16;

@@ -17,7 +17,8 @@
 // an edge list in the scratch buffer instead of the image; so do the tiles' level-6 sums.
 //
 // The last workgroup to finish (an atomic counter, reset to 0 by the host before the dispatch) then
-// merges the edge texels and builds levels 7 and up from the level-6 sums. Every level is the plain
+// merges the edge texels and builds levels 7 and up from the level-6 sums, each real texel from its
+// children in the level below as the per-level path does. Every level is the plain
 // average of the base texels it covers, like the reference and the per-level path.
 layout(binding = 2, rgba16f) uniform writeonly image2D normalMips[kToksvigMipMaxLevels];
 layout(binding = 3, rg16f) uniform writeonly image2D factorMips[kToksvigMipMaxLevels];
@@ -27,8 +28,9 @@ layout(binding = 4, r16f) uniform writeonly image2D alphaMips[kToksvigMipMaxLeve
 layout(binding = 5, std430) coherent buffer Scratch {
   uint finishedGroups;
   uint padding[3];
-  // tiles (level-6 sums, tilesX * tilesY), then levels 7.. (virtual grids), then the edge lists of
-  // levels 1..6 (for each level: two columns of its virtual height, then two rows of its virtual width)
+  // tiles (level-6 sums, tilesX * tilesY), then level 7 (its real grid; levels 8.. reuse the two regions
+  // in turn), then the edge lists of levels 1..6 (for each level: two columns of its virtual height,
+  // then two rows of its virtual width)
   vec4 sums[];
 } scratch;
 
@@ -73,17 +75,13 @@ uint virtualSize(uint size, uint level) { return (size + (1u << level) - 1u) >> 
 uvec2 virtualSize2(uint level) { return uvec2(virtualSize(pc.width, level), virtualSize(pc.height, level)); }
 uvec2 mipSize2(uint level) { return uvec2(mipSize(pc.width, level), mipSize(pc.height, level)); }
 
-// Where levels above the tiles start in scratch.sums (level >= kToksvigMipTileLevels + 1).
-uint upperOffset(uint level) {
-  uint offset = pc.tilesX * pc.tilesY;
-  for (uint l = kToksvigMipTileLevels + 1u; l < level; ++l) offset += virtualSize(pc.width, l) * virtualSize(pc.height, l);
-  return offset;
-}
-// Where the edge lists of tile level `level` (1..6) start: computed once per invocation (main), since
-// every store site would otherwise inline the loops.
+// Where the edge lists of tile level `level` (1..6) start in scratch.sums: after the tiles' level-6 sums
+// and the level-7 sums (see finishChain). Computed once per invocation (main), since every store site
+// would otherwise inline the loop.
 uint edgeStart[kToksvigMipTileLevels + 1u];
 void computeEdgeStarts() {
-  uint offset = upperOffset(max(pc.levelCount, kToksvigMipTileLevels + 1u));
+  uvec2 seventh = mipSize2(kToksvigMipTileLevels + 1u);
+  uint offset = pc.tilesX * pc.tilesY + (pc.levelCount > kToksvigMipTileLevels + 1u ? seventh.x * seventh.y : 0u);
   [[dont_unroll]] for (uint l = 1u; l <= kToksvigMipTileLevels; ++l) {
     edgeStart[l] = offset;
     offset += 2u * (virtualSize(pc.width, l) + virtualSize(pc.height, l));
@@ -166,60 +164,72 @@ bool isWholeTexel(uint level, uvec2 v, vec4 sum) {
     if (isWholeTexel(L, v_, sum_)) GLINT_STORE_AT(L, v_, sum_ / footprintArea(L, v_)) \
   }
 
-// The last workgroup: the merged edge texels of levels 1..6, and levels 7.. from the tiles' sums. One
-// store for every level (storeLevel expands to a switch over the levels: one call site keeps the shader
-// small, and its compilation quick).
+// A level-6 texel's sum from the tiles' sums: its own tile's, and on a last column or row that takes a
+// virtual texel from beyond its tile (tile-edge maps only), the next tile's too.
+vec4 levelSixSum(uvec2 c) {
+  if (!kTileEdges) return scratch.sums[c.y * pc.tilesX + c.x];
+  uvec2 size = mipSize2(kToksvigMipTileLevels);
+  uvec2 last = uvec2(c.x + 1u == size.x ? pc.tilesX - 1u : c.x, c.y + 1u == size.y ? pc.tilesY - 1u : c.y);
+  vec4 sum = vec4(0.0);
+  for (uint y = c.y; y <= last.y; ++y)
+    for (uint x = c.x; x <= last.x; ++x) sum += scratch.sums[y * pc.tilesX + x];
+  return sum;
+}
+
+// The last workgroup: the merged edge texels of levels 1..6 (tile-edge maps only), then levels 7 and up.
+// Each texel above the tiles sums its children in the level below, as the per-level path does: 2 x 2,
+// and 3 on the last column or row of a level whose size is odd. A level's sums go to scratch for the
+// next one, alternately after the tiles' sums and over them (level 8 and up no longer need those).
+// One store site for every level (storeLevel expands to a switch over the levels: one call site keeps
+// the shader small, and its compilation quick).
 void finishChain() {
   const uint invocations = kSide * kSide;
   uint self = gl_LocalInvocationIndex;
-  for (uint level = kTileEdges ? 1u : kToksvigMipTileLevels + 1u; level < pc.levelCount; ++level) {
-    uvec2 grid = virtualSize2(level);
-    uvec2 size = mipSize2(level);
-    bool upper = level > kToksvigMipTileLevels;
-    uint to = upper ? upperOffset(level) : 0u;
-    if (upper) {
-      uvec2 below = virtualSize2(level - 1u);
-      uint from = level == kToksvigMipTileLevels + 1u ? 0u : upperOffset(level - 1u);
-      for (uint i = self; i < grid.x * grid.y; i += invocations) {
-        uvec2 v = uvec2(i % grid.x, i / grid.x);
+  if (kTileEdges) {
+    for (uint level = 1u; level <= kToksvigMipTileLevels && level < pc.levelCount; ++level) {
+      // The last column and then the last row, where they take a virtual texel from beyond a tile.
+      uvec2 grid = virtualSize2(level);
+      uvec2 size = mipSize2(level);
+      bool mergeX = grid.x > size.x;
+      bool mergeY = grid.y > size.y;
+      uint columnTexels = mergeX ? size.y : 0u;
+      uint texels = columnTexels + (mergeY ? (mergeX ? size.x - 1u : size.x) : 0u);
+      for (uint i = self; i < texels; i += invocations) {
+        uvec2 p;
         vec4 sum = vec4(0.0);
-        for (uint dy = 0u; dy < 2u; ++dy)
-          for (uint dx = 0u; dx < 2u; ++dx) {
-            uvec2 c = 2u * v + uvec2(dx, dy);
-            if (c.x < below.x && c.y < below.y) sum += scratch.sums[from + c.y * below.x + c.x];
-          }
-        scratch.sums[to + i] = sum;
+        if (i < columnTexels) {
+          p = uvec2(size.x - 1u, i);
+          uint rows = mergeY && i + 1u == size.y ? 2u : 1u;
+          for (uint k = 0u; k < rows; ++k)
+            sum += scratch.sums[edgeColumn(level, 0u, p.y + k)] + scratch.sums[edgeColumn(level, 1u, p.y + k)];
+        } else {
+          p = uvec2(i - columnTexels, size.y - 1u);
+          sum = scratch.sums[edgeRow(level, p.x, 0u)] + scratch.sums[edgeRow(level, p.x, 1u)];
+        }
+        storeLevel(level, p, sum / footprintArea(level, p));
       }
-      memoryBarrierBuffer();
-      barrier();
     }
-    // What this group writes of the level: all of an upper level; of a tile level, the last column and
-    // then the last row, where they take a virtual texel from beyond a tile.
-    bool mergeX = grid.x > size.x;
-    bool mergeY = grid.y > size.y;
-    uint columnTexels = !upper && mergeX ? size.y : 0u;
-    uint rowTexels = !upper && mergeY ? (mergeX ? size.x - 1u : size.x) : 0u;
-    uint texels = upper ? size.x * size.y : columnTexels + rowTexels;
-    for (uint i = self; i < texels; i += invocations) {
-      uvec2 p;
+  }
+  uint from = 0u, to = pc.tilesX * pc.tilesY;
+  for (uint level = kToksvigMipTileLevels + 1u; level < pc.levelCount; ++level) {
+    uvec2 size = mipSize2(level);
+    uvec2 below = mipSize2(level - 1u);
+    for (uint i = self; i < size.x * size.y; i += invocations) {
+      uvec2 p = uvec2(i % size.x, i / size.x);
+      uvec2 first = 2u * p;
+      uvec2 end = uvec2(p.x + 1u == size.x ? below.x : first.x + 2u, p.y + 1u == size.y ? below.y : first.y + 2u);
       vec4 sum = vec4(0.0);
-      if (upper) {
-        p = uvec2(i % size.x, i / size.x);
-        // Itself, and the virtual texel after it on a last column or row whose virtual grid is larger.
-        uvec2 last = uvec2(p.x + 1u == size.x ? grid.x - 1u : p.x, p.y + 1u == size.y ? grid.y - 1u : p.y);
-        for (uint y = p.y; y <= last.y; ++y)
-          for (uint x = p.x; x <= last.x; ++x) sum += scratch.sums[to + y * grid.x + x];
-      } else if (kTileEdges && i < columnTexels) {
-        p = uvec2(size.x - 1u, i);
-        uint rows = mergeY && i + 1u == size.y ? 2u : 1u;
-        for (uint k = 0u; k < rows; ++k)
-          sum += scratch.sums[edgeColumn(level, 0u, p.y + k)] + scratch.sums[edgeColumn(level, 1u, p.y + k)];
-      } else if (kTileEdges) {
-        p = uvec2(i - columnTexels, size.y - 1u);
-        sum = scratch.sums[edgeRow(level, p.x, 0u)] + scratch.sums[edgeRow(level, p.x, 1u)];
-      }
+      for (uint y = first.y; y < end.y; ++y)
+        for (uint x = first.x; x < end.x; ++x)
+          sum += level == kToksvigMipTileLevels + 1u ? levelSixSum(uvec2(x, y)) : scratch.sums[from + y * below.x + x];
+      scratch.sums[to + i] = sum;
       storeLevel(level, p, sum / footprintArea(level, p));
     }
+    memoryBarrierBuffer();
+    barrier();
+    uint read = to;
+    to = from;
+    from = read;
   }
 }
 

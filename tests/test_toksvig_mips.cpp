@@ -263,8 +263,9 @@ TEST_CASE("the normals-only single pass matches the reference with and without t
   test::GpuTest gpu;
   // No factor chain and no roughness: the generator picks the normals-only builds, with the tile-edge
   // code for sizes that have edges (7 x 3, 65 x 63, 129 x 257) and without it for those that have none
-  // (1 x 1, 64 x 64, 256 x 128); packed host texels (RGBA8) and sampled ones (RGBA16F).
-  const Size sizes[] = {Size{1, 1}, Size{7, 3}, Size{64, 64}, Size{65, 63}, Size{129, 257}, Size{256, 128}};
+  // (1 x 1, 64 x 64, 256 x 128, and 192 x 320, whose 3 x 5 tiles make odd sizes above level 6: 1 x 2 at
+  // level 7, whose texels take 3 x 2 and 3 x 3 tiles); packed host texels (RGBA8) and sampled ones (RGBA16F).
+  const Size sizes[] = {Size{1, 1}, Size{7, 3}, Size{64, 64}, Size{65, 63}, Size{129, 257}, Size{256, 128}, Size{192, 320}};
   for (NormalEncoding encoding : {NormalEncoding::rgba8Unorm, NormalEncoding::rgba16Float})
     for (Size size : sizes) {
       INFO(toString(encoding) << ", " << size.width << " x " << size.height);
