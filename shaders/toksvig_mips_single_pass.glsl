@@ -251,7 +251,9 @@ vec4 packedTexel(uint word, uvec2 p) {
 }
 
 // The 4 x 4 base texels at `at` (x a multiple of 4): level 0, the four level-1 texels they make, and
-// their sum. Two rows at a time: one fetch per row gives two level-1 texels.
+// their sum. Two rows at a time: one fetch per row gives two level-1 texels. The texels of a row pair
+// go through a loop, not written out: one copy of the decode and store instead of eight made the
+// pipeline about 30% cheaper to create on lavapipe, and the chain no slower (README, Performance).
 vec4 baseBlock(uvec2 at) {
   vec4 sum = vec4(0.0);
   [[dont_unroll]] for (uint half_ = 0u; half_ < 2u; ++half_) {
@@ -259,10 +261,11 @@ vec4 baseBlock(uvec2 at) {
     bool inside = interiorTile || p.x < pc.width;
     uvec4 top = inside && (interiorTile || p.y < pc.height) ? texelFetch(packedSource, ivec2(p.x >> 2u, p.y), 0) : uvec4(0u);
     uvec4 bottom = inside && (interiorTile || p.y + 1u < pc.height) ? texelFetch(packedSource, ivec2(p.x >> 2u, p.y + 1u), 0) : uvec4(0u);
-    vec4 left = packedTexel(top.x, p) + packedTexel(top.y, p + uvec2(1u, 0u)) + packedTexel(bottom.x, p + uvec2(0u, 1u)) +
-                packedTexel(bottom.y, p + uvec2(1u, 1u));
-    vec4 right = packedTexel(top.z, p + uvec2(2u, 0u)) + packedTexel(top.w, p + uvec2(3u, 0u)) +
-                 packedTexel(bottom.z, p + uvec2(2u, 1u)) + packedTexel(bottom.w, p + uvec2(3u, 1u));
+    vec4 left = vec4(0.0), right = vec4(0.0);
+    [[dont_unroll]] for (uint k = 0u; k < 4u; ++k) {
+      vec4 column = packedTexel(top[k], p + uvec2(k, 0u)) + packedTexel(bottom[k], p + uvec2(k, 1u));
+      if (k < 2u) left += column; else right += column;
+    }
     GLINT_EMIT(1, p / 2u, left)
     GLINT_EMIT(1, p / 2u + uvec2(1u, 0u), right)
     sum += left + right;
@@ -278,9 +281,11 @@ vec4 baseTexel(uvec2 p) {
   return n;
 }
 
-// The sum of the 2 x 2 base texels at q (a level-1 virtual texel).
+// The sum of the 2 x 2 base texels at q (a level-1 virtual texel), in a loop (see baseBlock).
 vec4 baseQuad(uvec2 q) {
-  return baseTexel(q) + baseTexel(q + uvec2(1u, 0u)) + baseTexel(q + uvec2(0u, 1u)) + baseTexel(q + uvec2(1u, 1u));
+  vec4 sum = vec4(0.0);
+  [[dont_unroll]] for (uint k = 0u; k < 4u; ++k) sum += baseTexel(q + uvec2(k & 1u, k >> 1u));
+  return sum;
 }
 
 // The 4 x 4 base texels at `at`: level 0, the four level-1 texels they make, and their sum.
