@@ -16,24 +16,13 @@ bool waveFinite(float value) { return !(isnan(value) || isinf(value)); }
 
 bool insideGrid(ivec2 p) { return p.x >= 0 && p.y >= 0 && p.x < kWidth && p.y < kHeight; }
 
-// p is at most one cell outside the grid, on one axis. Moves it onto the cell whose height stands in
-// for it, or returns false where the edge is fixed (the height beyond it is 0).
-bool resolveNeighbour(inout ivec2 p) {
-  if (p.x < 0) {
-    if (kEdgeXMin == kWaveBoundaryFixed) return false;
-    p.x = kEdgeXMin == kWaveBoundaryPeriodic ? kWidth - 1 : 0;
-  } else if (p.x >= kWidth) {
-    if (kEdgeXMax == kWaveBoundaryFixed) return false;
-    p.x = kEdgeXMax == kWaveBoundaryPeriodic ? 0 : kWidth - 1;
-  }
-  if (p.y < 0) {
-    if (kEdgeYMin == kWaveBoundaryFixed) return false;
-    p.y = kEdgeYMin == kWaveBoundaryPeriodic ? kHeight - 1 : 0;
-  } else if (p.y >= kHeight) {
-    if (kEdgeYMax == kWaveBoundaryFixed) return false;
-    p.y = kEdgeYMax == kWaveBoundaryPeriodic ? 0 : kHeight - 1;
-  }
-  return true;
+// The index of a neighbour one cell beyond an edge (i = -1 below, i = size above), by the edge's rule,
+// as selects on specialization constants rather than branches, so every invocation runs the same few
+// instructions: an edge clamps (reflective, absorbing, sponge, and the ghost of fixed, which the caller
+// then reads as 0) or wraps (periodic). Indices inside the grid come back unchanged.
+int neighbourIndex(int i, int size, bool below, uint mode) {
+  if (below) return mode == kWaveBoundaryPeriodic ? (i < 0 ? size - 1 : i) : max(i, 0);
+  return mode == kWaveBoundaryPeriodic ? (i >= size ? 0 : i) : min(i, size - 1);
 }
 
 #endif

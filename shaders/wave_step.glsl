@@ -49,14 +49,6 @@ const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
 #endif
 float cellFactor(ivec2 p) { return kCellFactors ? imageLoad(cellFactors, p).r : 1.0; }
 
-// The four neighbours with the edge rule applied by selects on specialization constants rather than
-// by branches, so every invocation runs the same few instructions: an edge clamps (reflective, and
-// the ghost of fixed, which then reads 0) or wraps (periodic).
-int neighbourIndex(int i, int size, bool below, uint mode) {
-  if (below) return mode == kWaveBoundaryPeriodic ? (i < 0 ? size - 1 : i) : max(i, 0);
-  return mode == kWaveBoundaryPeriodic ? (i >= size ? 0 : i) : min(i, size - 1);
-}
-
 float updateCell(ivec2 p, float hc, float down, float up) {
   noteHeight(hc);
   float factor = cellFactor(p);

@@ -475,7 +475,11 @@ void expectFlatResources(HeadlessDevice& device, uint32_t cycles, std::optional<
   // lavapipe frees a destroyed pipeline's compiled shader only on its queue thread, when a later
   // submission arrives (an engine makes one every frame): without them, a thousand pipelines keep
   // 100 MB until the device goes. Before a measurement, two in a row, so the first one's frees are done.
-  constexpr uint32_t kSettleEvery = 50;
+  // Every 10 cycles, so that the malloc arena reaches its peak (the shaders waiting for that free) within
+  // the warm-up: with 50, a WaveSim cycle's arena was still growing after it, and resident memory rose
+  // by about 20 MB over the measured cycles while the heap in use stayed flat (no leak: in a separate
+  // run of 3000 cycles it stopped growing after the first 500).
+  constexpr uint32_t kSettleEvery = 10;
   auto settle = [&](int submissions) {
     for (int i = 0; i < submissions; ++i) GLINT_REQUIRE_OK(device.submit([](VkCommandBuffer) {}));
   };

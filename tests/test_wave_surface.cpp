@@ -37,11 +37,17 @@ bool closeToHalf(float gpu, float exact) {
 
 TEST_CASE("the published surface holds height, slopes and velocity as the reference computes them", "[wave][surface]") {
   test::GpuTest gpu;
+  // Every edge rule the slopes read beyond an edge: periodic, fixed and absorbing, then fixed on x and
+  // reflective and sponge on y.
+  const WaveEdges edgeSets[] = {{WaveBoundary::periodic, WaveBoundary::periodic, WaveBoundary::fixed, WaveBoundary::absorbing},
+                                {WaveBoundary::fixed, WaveBoundary::fixed, WaveBoundary::reflective, WaveBoundary::sponge}};
+  const WaveEdges edges = edgeSets[GENERATE(0, 1)];
   WaveSimDesc desc;
   desc.width = 41;
   desc.height = 29;
   desc.courantSquared = 0.3f;
-  desc.edges = {WaveBoundary::periodic, WaveBoundary::periodic, WaveBoundary::fixed, WaveBoundary::absorbing};
+  desc.edges = edges;
+  desc.spongeWidth = 4;
   Result<WaveSim> created = WaveSim::create(test::context(), desc);
   GLINT_REQUIRE_OK(created);
   WaveSim& sim = created.value();
