@@ -25,4 +25,13 @@ int neighbourIndex(int i, int size, bool below, uint mode) {
   return mode == kWaveBoundaryPeriodic ? (i >= size ? 0 : i) : min(i, size - 1);
 }
 
+// The other half of the rule: beyond a fixed edge the height is 0, so the neighbours of cell p that
+// neighbourIndex clamped onto a fixed edge's ghost (left, right, down, up) read 0.
+void zeroBeyondFixedEdges(ivec2 p, inout float left, inout float right, inout float down, inout float up) {
+  if (kEdgeXMin == kWaveBoundaryFixed && p.x == 0) left = 0.0;
+  if (kEdgeXMax == kWaveBoundaryFixed && p.x == kWidth - 1) right = 0.0;
+  if (kEdgeYMin == kWaveBoundaryFixed && p.y == 0) down = 0.0;
+  if (kEdgeYMax == kWaveBoundaryFixed && p.y == kHeight - 1) up = 0.0;
+}
+
 #endif

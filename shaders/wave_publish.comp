@@ -17,15 +17,14 @@ float heightAt(int x, int y) { return clean(imageLoad(heightNow, ivec2(x, y)).r)
 
 void main() {
   // As in wave_step.glsl, each invocation writes a column of kWaveStepRows cells; column[j] holds the
-  // height at row y0 - 1 + j as the step reads it (neighbourIndex, and 0 beyond a fixed edge), so the
-  // vertical slopes reuse loads. Selects, not a branch per neighbour: a branching edge rule at each of
+  // height at row y0 - 1 + j as the step reads it (neighbourIndex; zeroBeyondFixedEdges then gives 0
+  // beyond a fixed edge, as in the step's updateCell), so the vertical slopes reuse loads. Selects, not a branch per neighbour: a branching edge rule at each of
   // the column's 14 loads made this pipeline the slowest of WaveSim's to create on lavapipe.
   const int x = int(gl_GlobalInvocationID.x);
   const int y0 = int(gl_GlobalInvocationID.y) * int(kWaveStepRows);
   if (x >= kWidth || y0 >= kHeight) return;
   float column[kWaveStepRows + 2];
   column[0] = heightAt(x, neighbourIndex(y0 - 1, kHeight, true, kEdgeYMin));
-  if (kEdgeYMin == kWaveBoundaryFixed && y0 == 0) column[0] = 0.0;
   for (int j = 1; j < int(kWaveStepRows) + 2; ++j) column[j] = heightAt(x, neighbourIndex(y0 - 1 + j, kHeight, false, kEdgeYMax));
   for (int k = 0; k < int(kWaveStepRows); ++k) {
     const ivec2 p = ivec2(x, y0 + k);
@@ -33,12 +32,10 @@ void main() {
     const float hc = column[k + 1];
     float left = heightAt(neighbourIndex(p.x - 1, kWidth, true, kEdgeXMin), p.y);
     float right = heightAt(neighbourIndex(p.x + 1, kWidth, false, kEdgeXMax), p.y);
-    float up = column[k + 2];
-    if (kEdgeXMin == kWaveBoundaryFixed && p.x == 0) left = 0.0;
-    if (kEdgeXMax == kWaveBoundaryFixed && p.x == kWidth - 1) right = 0.0;
-    if (kEdgeYMax == kWaveBoundaryFixed && p.y == kHeight - 1) up = 0.0;
+    float down = column[k], up = column[k + 2];
+    zeroBeyondFixedEdges(p, left, right, down, up);
     const float slopeX = (right - left) * 0.5;
-    const float slopeY = (up - column[k]) * 0.5;
+    const float slopeY = (up - down) * 0.5;
     const float velocity = hc - clean(imageLoad(heightPrev, p).r);
     imageStore(surface, p, vec4(hc, slopeX, slopeY, velocity));
   }

@@ -56,10 +56,7 @@ float updateCell(ivec2 p, float hc, float down, float up) {
   float hp = imageLoad(heightPrev, p).r;
   float left = imageLoad(heightNow, ivec2(neighbourIndex(p.x - 1, kWidth, true, kEdgeXMin), p.y)).r;
   float right = imageLoad(heightNow, ivec2(neighbourIndex(p.x + 1, kWidth, false, kEdgeXMax), p.y)).r;
-  if (kEdgeXMin == kWaveBoundaryFixed && p.x == 0) left = 0.0;
-  if (kEdgeXMax == kWaveBoundaryFixed && p.x == kWidth - 1) right = 0.0;
-  if (kEdgeYMin == kWaveBoundaryFixed && p.y == 0) down = 0.0;
-  if (kEdgeYMax == kWaveBoundaryFixed && p.y == kHeight - 1) up = 0.0;
+  zeroBeyondFixedEdges(p, left, right, down, up);
   float sum = ((left + right) + down) + up;
   float laplacian = sum - 4.0 * hc;
   float v = (hc - hp) + pc.courantSquared * laplacian;
