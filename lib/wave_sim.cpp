@@ -5,6 +5,7 @@
 #include <glint_shaders/wave_disturb_comp.spv.h>
 #include <glint_shaders/wave_publish_comp.spv.h>
 #include <glint_shaders/wave_step_blocked_comp.spv.h>
+#include <glint_shaders/wave_step_blocked_no_absorbing_comp.spv.h>
 #include <glint_shaders/wave_step_comp.spv.h>
 #include <glint_shaders/wave_step_no_absorbing_comp.spv.h>
 
@@ -44,6 +45,7 @@ struct WaveSpecialization {
   uint32_t edgeXMin = 0, edgeXMax = 0, edgeYMin = 0, edgeYMax = 0;
   int32_t spongeWidth = 1;
   VkBool32 cellFactors = VK_FALSE;
+  int32_t blockLevels = int32_t(gpu::kWaveMaxSubsteps);
 };
 constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
     {gpu::kWaveSpecGroupX, offsetof(WaveSpecialization, groupX), 4},
@@ -56,6 +58,7 @@ constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
     {gpu::kWaveSpecEdgeYMax, offsetof(WaveSpecialization, edgeYMax), 4},
     {gpu::kWaveSpecSpongeWidth, offsetof(WaveSpecialization, spongeWidth), 4},
     {gpu::kWaveSpecCellFactors, offsetof(WaveSpecialization, cellFactors), 4},
+    {gpu::kWaveSpecBlockLevels, offsetof(WaveSpecialization, blockLevels), 4},
 };
 
 // Where the wave passes keep the height and mask images between passes and between frames.
@@ -91,9 +94,6 @@ struct Derived {
   double stepRate = 60;
   uint32_t substeps = 1;  // at most this many steps per dispatch; 1: the one-step path
 };
-
-// What the blocked step keeps in shared memory: h, h_prev and the cell factors of a tile and its halo.
-constexpr uint32_t kBlockSharedBytes = 3 * gpu::kWaveBlockSide * gpu::kWaveBlockSide * sizeof(float);
 
 Status checkEdges(const WaveSimDesc& desc) {
   const WaveEdges& e = desc.edges;
@@ -169,19 +169,11 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
     return invalid("WaveSimDesc.substepsPerDispatch = " + std::to_string(desc.substepsPerDispatch) +
                    ": must be from 0 (automatic) to " + std::to_string(gpu::kWaveMaxSubsteps));
   if (Status status = checkEdges(desc); !status) return status;
-  const uint32_t sharedLimit = context.properties.limits.maxComputeSharedMemorySize;
-  if (desc.substepsPerDispatch > 1 && sharedLimit < kBlockSharedBytes)
-    return Status::error(ErrorCode::missingFeature,
-                         "WaveSimDesc.substepsPerDispatch = " + std::to_string(desc.substepsPerDispatch) +
-                             ": the blocked step needs " + std::to_string(kBlockSharedBytes) +
-                             " bytes of shared memory and this device has " + std::to_string(sharedLimit) +
-                             " (use 0 or 1)");
 
   Derived derived;
   derived.substeps = desc.substepsPerDispatch;
-  // Automatic is one step per dispatch for now: on lavapipe (the one device measured) the blocked step
-  // ran 5-9x slower than the one-step path (see WaveSimDesc::substepsPerDispatch), and no GPU has been
-  // measured yet.
+  // Automatic is one step per dispatch for now: the blocked step's pipeline takes about 250 ms to create
+  // on lavapipe (see WaveSimDesc::substepsPerDispatch), and no GPU has been measured yet.
   if (derived.substeps == 0) derived.substeps = 1;
   derived.stepRate = desc.stepRate;
   if (desc.courantSquared != 0.0f) {
@@ -315,6 +307,7 @@ struct WaveSim::State {
   // do not.
   detail::ComputePipeline step[2];
   detail::ComputePipeline blocked;   // derived.substeps > 1
+  uint32_t blockGroup = 0;           // the blocked step's invocations per workgroup (strips in a row)
   detail::ComputePipeline disturb, publish;
   VkDescriptorPool stepPool = VK_NULL_HANDLE, disturbPool = VK_NULL_HANDLE, publishPool = VK_NULL_HANDLE;
   VkDescriptorSet stepSets[4]{};     // [i]: h = heights[i], h_prev = heights[i ^ 1] (one-step or blocked)
@@ -523,8 +516,19 @@ Status WaveSim::State::createPipelines() {
     // One pipeline serves every variant: the substep count and the options are push constants (uniform
     // branches), so create() compiles one shader instead of four.
     stepSpan = blockedBindings;
-    if (Status s = build("WaveSim blocked step", spirv::wave_step_blocked_comp, blockedBindings,
-                         sizeof(gpu::WaveStepConstants), specialization, blocked);
+    // A workgroup is one row of strips: one lavapipe subgroup (8 lanes) on a CPU device, where more
+    // strips per workgroup would only leave small grids with fewer workgroups than threads; two
+    // 32-wide waves elsewhere (unmeasured). The build without Mur's edge code when no edge is absorbing.
+    blockGroup = context->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 64;
+    WaveSpecialization strips = specialization;
+    strips.groupX = blockGroup;
+    strips.groupY = 1;
+    strips.blockLevels = int32_t(derived.substeps);
+    const std::span<const uint32_t> blockedShader =
+        anyEdge(WaveBoundary::absorbing) ? std::span<const uint32_t>(spirv::wave_step_blocked_comp)
+                                         : std::span<const uint32_t>(spirv::wave_step_blocked_no_absorbing_comp);
+    if (Status s = build("WaveSim blocked step", blockedShader, blockedBindings, sizeof(gpu::WaveStepConstants),
+                         strips, blocked);
         !s)
       return s;
   } else {
@@ -722,7 +726,7 @@ bool WaveSim::State::upload(VkCommandBuffer cmd, uint32_t slot) {
 
 // Lands drops, moved bodies, the blend image and new obstacles, and bakes the cell factors when they
 // are out of date. With mayDefer (a blocked step follows in this record), footprints alone are left to
-// that step, which adds them as it loads its tiles: one dispatch fewer.
+// that step, which adds them as it loads its strips: one dispatch fewer.
 WaveSim::State::Landing WaveSim::State::disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateReplaced,
                                                      bool mayDefer) {
   const detail::VulkanFunctions& vk = context->vk;
@@ -818,8 +822,8 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
   if (derived.substeps > 1) {
     const ImageState write{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                            VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
-    const uint32_t groupsX = detail::divideRoundingUp(desc.width, gpu::kWaveBlockTile);
-    const uint32_t groupsY = detail::divideRoundingUp(desc.height, gpu::kWaveBlockTile);
+    const uint32_t groupsX = detail::divideRoundingUp(desc.width, blockGroup * gpu::kWaveBlockStrip);
+    const uint32_t groupsY = detail::divideRoundingUp(desc.height, gpu::kWaveBlockRows);
     vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, blocked.pipeline);
     // The steps in as few dispatches as the substep limit allows, spread evenly (7 at a limit of 4:
     // 4 + 3), since each dispatch pays for its halo.

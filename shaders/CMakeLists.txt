@@ -12,6 +12,7 @@ glint_embed_shaders(
     wave_disturb_blend_rgba16f.comp
     wave_publish.comp
     wave_step_blocked.comp
+    wave_step_blocked_no_absorbing.comp
     # Test-only: they check shaders/include/glint/water_surface.glsl in the compute and vertex stages.
     test_water_surface_probe.comp
     test_water_plane.vert

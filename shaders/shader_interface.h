@@ -53,6 +53,7 @@ GLINT_CONST uint kWaveSpecEdgeYMin = 6;
 GLINT_CONST uint kWaveSpecEdgeYMax = 7;
 GLINT_CONST uint kWaveSpecSpongeWidth = 8;
 GLINT_CONST uint kWaveSpecCellFactors = 9;  // the step reads the cell factor image (sponge, obstacles)
+GLINT_CONST uint kWaveSpecBlockLevels = 10;  // the blocked step: the most steps a dispatch advances
 
 struct WaveStepConstants {
   float courantSquared;          // k
@@ -62,18 +63,19 @@ struct WaveStepConstants {
   uint flags;                    // kWaveBlockFlag* bits (the one-step pass reads kWaveBlockFlagCount only)
   // The blocked step (wave_step_blocked.comp) only:
   uint substeps;                 // steps this dispatch advances, 1..kWaveMaxSubsteps
-  uint firstFootprint;           // footprints landed as the tile loads (kWaveBlockFlagFootprints)
+  uint firstFootprint;           // footprints landed as the strip loads (kWaveBlockFlagFootprints)
   uint footprintCount;
 };
-GLINT_CONST uint kWaveBlockFlagCount = 1;       // count non-finite heights (blocked: as the tile loads)
+GLINT_CONST uint kWaveBlockFlagCount = 1;       // count non-finite heights (blocked: as the strip loads)
 GLINT_CONST uint kWaveBlockFlagFactors = 2;     // read the cell factor image
 GLINT_CONST uint kWaveBlockFlagPublish = 4;     // also write the published surface after the last substep
 GLINT_CONST uint kWaveBlockFlagFootprints = 8;  // add the queued footprints to h and h_prev first
-// Temporal blocking: each workgroup advances a kWaveBlockTile-square tile by up to kWaveMaxSubsteps
-// steps in shared memory, loading a halo of (substeps + 1 when publishing) cells around it.
-GLINT_CONST uint kWaveBlockTile = 32;
+// Temporal blocking (wave_step_blocked.glsl): each invocation advances a strip of kWaveBlockStrip x
+// kWaveBlockRows cells by up to kWaveMaxSubsteps steps in registers, loading kWaveMaxSubsteps + 1 more
+// columns on each side; a workgroup is one row of strips (its size a specialization constant).
+GLINT_CONST uint kWaveBlockStrip = 16;
+GLINT_CONST uint kWaveBlockRows = 64;
 GLINT_CONST uint kWaveMaxSubsteps = 4;
-GLINT_CONST uint kWaveBlockSide = kWaveBlockTile + 2 * (kWaveMaxSubsteps + 1);
 // The cell factor image holds, per cell, the sponge factor sigma (1 outside a band) or this value
 // (any negative) for an obstacle cell.
 GLINT_CONST float kWaveObstacleFactor = -1.0;

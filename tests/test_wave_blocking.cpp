@@ -31,10 +31,12 @@ std::vector<uint8_t> rocks(uint32_t w, uint32_t h, uint32_t variant) {
   std::vector<uint8_t> mask(size_t(w) * h, 0);
   for (uint32_t y = 0; y < h; ++y)
     for (uint32_t x = 0; x < w; ++x) {
-      const bool rock = x >= 30 + variant && x < 36 && y >= 12 && y < 20;  // across the tile border at x = 32
+      const bool rock = x >= 30 + variant && x < 36 && y >= 12 && y < 20;  // across the strip border at x = 32
+      // Across the corner where four workgroups meet (x = 128: 8 strips of 16; y = 64: a strip's rows).
+      const bool reef = x >= 125 + variant && x < 131 && y >= 60 && y < 67;
       const bool shore = x + y < 4 + variant;
       const bool pillar = x == w - 2 && y == h / 2;
-      if (rock || shore || pillar) mask[size_t(y) * w + x] = 1;
+      if (rock || reef || shore || pillar) mask[size_t(y) * w + x] = 1;
     }
   return mask;
 }
@@ -58,8 +60,10 @@ void writeBlend(const WaveSim& sim, uint32_t frame) {
 void compare(const Setup& setup, uint32_t substeps) {
   INFO("set-up: " << setup.name << ", substepsPerDispatch = " << substeps);
   WaveSimDesc desc;
-  desc.width = 70;  // three tiles across, the last one partial
-  desc.height = 37;
+  // Two workgroups of strips across (128 cells each, the second partial) and two strips down (64 rows
+  // each, the second partial): every kind of border between blocked strips.
+  desc.width = 150;
+  desc.height = 70;
   desc.courantSquared = 0.45f;
   desc.dampingPerSecond = 0.06f;
   desc.edges = setup.edges;
@@ -86,11 +90,12 @@ void compare(const Setup& setup, uint32_t substeps) {
         if (frame == 0 || frame == 6) GLINT_REQUIRE_OK(sim->setObstacles(rocks(desc.width, desc.height, frame == 6 ? 1 : 0)));
         if (frame == 8) sim->clearObstacles();
         if (frame == 1 || frame == 7) {
-          GLINT_REQUIRE_OK(sim->addDrop({31.5f, 18.2f, 5.0f, -0.3f}));  // across tiles
-          GLINT_REQUIRE_OK(sim->addDrop({0.5f, 36.0f, 3.0f, 0.2f}));    // at a corner
+          GLINT_REQUIRE_OK(sim->addDrop({31.5f, 18.2f, 5.0f, -0.3f}));   // across strips
+          GLINT_REQUIRE_OK(sim->addDrop({127.6f, 64.3f, 4.0f, 0.25f}));  // across workgroups and rows of strips
+          GLINT_REQUIRE_OK(sim->addDrop({0.5f, 69.0f, 3.0f, 0.2f}));     // at a corner
         }
         const float angle = 0.5f * float(frame);
-        GLINT_REQUIRE_OK(sim->setBody(0, {35.0f + 20.0f * std::cos(angle), 18.0f + 9.0f * std::sin(angle), angle, 5.0f,
+        GLINT_REQUIRE_OK(sim->setBody(0, {75.0f + 55.0f * std::cos(angle), 35.0f + 30.0f * std::sin(angle), angle, 5.0f,
                                           2.0f, 0.2f}));
         if (setup.blend && (frame == 2 || frame == 4)) writeBlend(*sim, frame);
       }

@@ -101,20 +101,20 @@ struct WaveSimDesc {
   uint32_t framesInFlight = 2;
 
   // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): currently 1 on every
-  // device, because on lavapipe, the one device measured, the blocked step ran 5-9x slower than one
-  // step per dispatch (glint-bench: 0.15-0.25 of the bare stencil against 1.2-1.4; the workgroup's shape
-  // changed little, so the barriers are not what costs; likely the per-lane shared-memory accesses are);
-  // GPUs are unmeasured, so blocking is opt-in. 1: one dispatch per step (two height images).
-  // 2..4: each workgroup loads a 32 x 32 tile of h and h_prev with a halo of one cell per step (plus one when it publishes) into shared memory, advances it that many steps and
-  // writes it to a second pair of height images (two more R32F images, 8 bytes per cell; the pair
-  // stateImages() names alternates). Every boundary mode, obstacles, damping and disturbances work
-  // either way, and the results are the same bit for bit (tests/test_wave_blocking.cpp: tolerance 0):
-  // each cell is computed by the same operations in the same order, and halo cells beyond an edge
-  // are never computed but supplied by the edge rule (periodic: the wrapped cells themselves). A
-  // record of n steps takes ceil(n / limit) dispatches of nearly equal length. On a device without
-  // enough shared memory, 2..4 is an error (missingFeature). Only the pipelines a description needs
-  // are compiled: one step pipeline with blocking; without it, one with a sponge edge and two
-  // otherwise (with and without obstacles).
+  // device, because the blocked step's pipeline is slow to create (about 250 ms on lavapipe, against
+  // about 13 ms for all of the one-step path's), which an engine should choose to pay, and GPUs are
+  // unmeasured. 1: one dispatch per step (two height images).
+  // 2..4: each invocation advances a strip of 16 x 64 cells that many steps in registers, loading it
+  // once with a halo of 5 cells on each side, and writes it to a second pair of height images (two more
+  // R32F images, 8 bytes per cell; the pair stateImages() names alternates). On lavapipe that is 1.0-2.2
+  // times the bare stencil's cells per second at 4 steps a dispatch (glint-bench; the one-step path:
+  // 1.1-1.4). The kernel is shaped for CPU devices; on a GPU its register windows would likely spill.
+  // Every boundary mode, obstacles, damping and disturbances work either way, and the results are the
+  // same bit for bit (tests/test_wave_blocking.cpp: tolerance 0): each cell is computed by the same
+  // operations in the same order, and cells beyond an edge are supplied by the edge rule (periodic: the
+  // wrapped cells themselves). A record of n steps takes ceil(n / limit) dispatches of nearly equal
+  // length. Only the pipelines a description needs are compiled: one step pipeline with blocking;
+  // without it, one with a sponge edge and two otherwise (with and without obstacles).
   uint32_t substepsPerDispatch = 0;
 };
 

@@ -1,0 +1,293 @@
+// The body of wave_step_blocked.comp and wave_step_blocked_no_absorbing.comp (GLINT_WAVE_NO_ABSORBING: no
+// edge is absorbing, so the SPIR-V holds none of Mur's edge code; see kAbsXMin).
+#ifndef GLINT_WAVE_STEP_BLOCKED_GLSL
+#define GLINT_WAVE_STEP_BLOCKED_GLSL
+
+#include "shader_interface.h"
+#include "wave_common.glsl"
+
+// Several Verlet steps in one dispatch (temporal blocking), in registers. Each invocation owns a strip of
+// kStrip x kRows cells. It walks down its rows with the strip's columns widened by a halo of kHalo cells
+// on each side (kLoaded columns): each iteration loads one row of h, h_prev and the cell factors, and
+// every substep level s then advances the row s rows above the newest, from a window of three rows of
+// level s - 1. So a cell is loaded once per dispatch (plus the halo's share), not once per step, and no
+// value goes through shared memory: on lavapipe a per-lane shared-memory access cost more than the image
+// load it saved (README, Performance), while these windows stay in registers or the invocation's stack.
+// The final h and h_prev go to the OTHER pair of height images: the input pair is read by the
+// neighbouring strips' halos, so nothing may overwrite it in this dispatch.
+//
+// Every array index is a compile-time constant once the [[unroll]] loops are unrolled (spirv-opt does
+// it: their bounds are constants), so the windows need no indexed memory. A loop bound that depended on
+// an outer loop's variable stopped the unrolling, and the step ran at a third of the bare stencil's speed.
+//
+// Level s of column c is exact when c is at least s from the loaded border, so a halo of kMax + 1 leaves
+// the strip exact after kMax steps with one more column for the slopes the surface publishes. Every cell
+// is computed by the operations of wave_step.glsl in the same order, so the results are the one-step
+// path's bit for bit (tests/test_wave_blocking.cpp): beyond a reflective, sponge, absorbing or fixed edge
+// the edge rule supplies the neighbour (cells beyond it are computed from clamped loads and never read),
+// and along a periodic axis the halo holds the wrapped cells, which evolve exactly as the cells they
+// copy. An absorbing edge cell takes Mur's value from its inward neighbour's old and new heights once
+// that neighbour's level is computed: an x edge from the same row, the last row from the row before it
+// (already computed), the first row from the second (computed one iteration later, before any level
+// reads the first row's value).
+//
+// Optional, by pc.flags: count non-finite heights of the strip as it loads (the first dispatch of a
+// record), land the queued footprints (drops, bodies) as it loads (as wave_disturb.glsl adds them),
+// read the cell factors (sponge, obstacles), and publish the surface (as wave_publish.comp).
+
+layout(binding = 0, r32f) uniform readonly image2D heightNow;
+layout(binding = 1, r32f) uniform readonly image2D heightPrev;
+layout(binding = 2, r32f) uniform readonly image2D cellFactors;
+layout(binding = 3, std430) buffer Guard { uint nonFiniteCells; } guard;
+layout(binding = 4, r32f) uniform writeonly image2D outNow;
+layout(binding = 5, r32f) uniform writeonly image2D outPrev;
+layout(binding = 6, rgba16f) uniform writeonly image2D surface;
+layout(binding = 7, std430) readonly buffer Footprints { WaveFootprintData footprints[]; };
+layout(push_constant) uniform Block { WaveStepConstants pushed; };
+WaveStepConstants pc;  // = pushed, read once at the top of main (shader_interface.h says why)
+
+const int kStrip = int(kWaveBlockStrip);
+const int kRows = int(kWaveBlockRows);
+const int kMax = int(kWaveMaxSubsteps);
+// The levels this pipeline computes: WaveSimDesc::substepsPerDispatch. Every row computes them all
+// whatever pc.substeps is (branching on it would not save the work on lavapipe, see pick), so a
+// dispatch costs the same for any step count up to this; lavapipe folds the levels above it away.
+layout(constant_id = kWaveSpecBlockLevels) const int kLevels = kMax;
+const int kHalo = kMax + 1;
+const int kLoaded = kStrip + 2 * kHalo;
+
+const bool kPeriodicX = kEdgeXMin == kWaveBoundaryPeriodic;  // checkEdges: both edges or neither
+const bool kPeriodicY = kEdgeYMin == kWaveBoundaryPeriodic;
+#ifdef GLINT_WAVE_NO_ABSORBING
+const bool kAbsXMin = false, kAbsXMax = false, kAbsYMin = false, kAbsYMax = false;
+#else
+const bool kAbsXMin = kEdgeXMin == kWaveBoundaryAbsorbing;
+const bool kAbsXMax = kEdgeXMax == kWaveBoundaryAbsorbing;
+const bool kAbsYMin = kEdgeYMin == kWaveBoundaryAbsorbing;
+const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
+#endif
+
+// heights[s][k][c]: level s (0: h as loaded, s: after s substeps) of column c, at rows (newest - 2,
+// newest - 1, newest) for k = 0, 1, 2, where level s's newest row is s rows above the newest loaded one.
+float heights[kMax + 1][3][kLoaded];
+float loadedPrev[2][kLoaded];      // h_prev as loaded: rows r - 1, r (r: the newest loaded row)
+float factors[kMax + 2][kLoaded];  // factors[d]: the cell factors of row r - d
+
+float footprintValue(WaveFootprintData f, vec2 centre) {
+  float dx = centre.x - f.x;
+  float dy = centre.y - f.y;
+  // f.unused holds the half size of the footprint's bounding box plus a cell: beyond it the value is 0.
+  if (abs(dx) > f.unused || abs(dy) > f.unused) return 0.0;
+  float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
+  float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
+  float q = u * u + w * w;
+  if (!(q < 1.0)) return 0.0;
+  float t = 1.0 - q;
+  return f.scale * (t * t);
+}
+
+float clean(float value) { return waveFinite(value) ? value : 0.0; }
+
+// The grid row or column that loaded index i (possibly beyond an edge) reads: wrapped along a periodic
+// axis, clamped otherwise (such cells are computed but never read by a cell inside the grid).
+int sourceIndex(int i, int size, bool periodic) {
+  return periodic ? (i + 8 * kLoaded * size) % size : clamp(i, 0, size - 1);
+}
+
+// Mur's value for an absorbing edge cell from its inward neighbour's old (hIn) and new (inNew) heights,
+// as wave_step.glsl's writeMurCell computes it.
+float murValue(float hIn, float inNew, float hEdge, float edgeFactor, float coefficient) {
+  float value = 0.0;
+  if (!(edgeFactor < 0.0)) {
+    value = hIn + coefficient * (inNew - hEdge);
+    if (!waveFinite(value)) value = 0.0;
+  }
+  return value;
+}
+
+// Level n's value of four, n = 1..4: selects, since lavapipe runs every case of a branch (masked).
+float pick(int n, float one, float two, float three, float four) {
+  return n == 1 ? one : (n == 2 ? two : (n == 3 ? three : four));
+}
+
+// Level s's row r - s (see main).
+void advanceLevel(const int s, const int r, const int gx0, const bool useFactors) {
+    const int gy = r - s;  // the row level s computes
+    float next[kLoaded];
+    // Columns nearer the loaded border than s are not exact at this level and never read.
+    [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
+      const int gx = gx0 + c;
+      const float hc = heights[s - 1][1][c];
+      const float hpc = s == 1 ? loadedPrev[0][c] : heights[max(s - 2, 0)][0][c];
+      float left = heights[s - 1][1][c - 1];
+      float right = heights[s - 1][1][c + 1];
+      float down = heights[s - 1][0][c];
+      float up = heights[s - 1][2][c];
+      // Beyond a non-periodic edge: the edge cell itself (clamped), or 0 beyond a fixed edge.
+      if (!kPeriodicX && gx == 0) left = kEdgeXMin == kWaveBoundaryFixed ? 0.0 : hc;
+      if (!kPeriodicX && gx == kWidth - 1) right = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
+      if (!kPeriodicY && gy == 0) down = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
+      if (!kPeriodicY && gy == kHeight - 1) up = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
+      const float sum = ((left + right) + down) + up;
+      const float laplacian = sum - 4.0 * hc;
+      float v = (hc - hpc) + pc.courantSquared * laplacian;
+      v *= pc.dampingPerStep;
+      if (useFactors) v *= factors[s][c];
+      const float hn = hc + v;
+      // Selects, not branches: lavapipe masks every register write under a branch.
+      next[c] = factors[s][c] < 0.0 || !waveFinite(hn) ? 0.0 : hn;  // an obstacle, or the guard
+    }
+    // Absorbing x edges, from the inward neighbour in this row.
+    if (kAbsXMin || kAbsXMax) {
+      [[unroll]] for (int c = s + 1; c < kLoaded - s - 1; ++c) {
+        const int gx = gx0 + c;
+        if (kAbsXMin && gx == 0)
+          next[c] = murValue(heights[s - 1][1][c + 1], next[c + 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
+        if (kAbsXMax && gx == kWidth - 1)
+          next[c] = murValue(heights[s - 1][1][c - 1], next[c - 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
+      }
+    }
+    // An absorbing last row, from the row before it (level s's newest row so far); its corners
+    // between two absorbing edges from the diagonal neighbour.
+    if (kAbsYMax && gy == kHeight - 1) {
+      [[unroll]] for (int c = s + 1; c < kLoaded - s - 1; ++c) {
+        const int gx = gx0 + c;
+        float value = murValue(heights[s - 1][0][c], heights[s][2][c], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
+        if (kAbsXMin && gx == 0)
+          value = murValue(heights[s - 1][0][c + 1], heights[s][2][c + 1], heights[s - 1][1][c], factors[s][c],
+                           pc.murDiagonalCoefficient);
+        if (kAbsXMax && gx == kWidth - 1)
+          value = murValue(heights[s - 1][0][c - 1], heights[s][2][c - 1], heights[s - 1][1][c], factors[s][c],
+                           pc.murDiagonalCoefficient);
+        next[c] = value;
+      }
+    }
+    [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
+      heights[s][0][c] = heights[s][1][c];
+      heights[s][1][c] = heights[s][2][c];
+      heights[s][2][c] = next[c];
+    }
+    // An absorbing first row, now that the second row of this level is known (its slot 1; the second
+    // row is slot 2). No level has read it yet: level s + 1 computes the first row next.
+    if (kAbsYMin && gy == 1) {
+      [[unroll]] for (int c = s + 1; c < kLoaded - s - 1; ++c) {
+        const int gx = gx0 + c;
+        float value = murValue(heights[s - 1][1][c], heights[s][2][c], heights[s - 1][0][c], factors[s + 1][c], pc.murCoefficient);
+        if (kAbsXMin && gx == 0)
+          value = murValue(heights[s - 1][1][c + 1], heights[s][2][c + 1], heights[s - 1][0][c], factors[s + 1][c],
+                           pc.murDiagonalCoefficient);
+        if (kAbsXMax && gx == kWidth - 1)
+          value = murValue(heights[s - 1][1][c - 1], heights[s][2][c - 1], heights[s - 1][0][c], factors[s + 1][c],
+                           pc.murDiagonalCoefficient);
+        heights[s][1][c] = value;
+      }
+    }
+}
+
+void main() {
+  pc = pushed;
+  const bool publish = (pc.flags & kWaveBlockFlagPublish) != 0u;
+  const bool useFactors = (pc.flags & kWaveBlockFlagFactors) != 0u;
+  const bool count = (pc.flags & kWaveBlockFlagCount) != 0u;
+  const bool land = (pc.flags & kWaveBlockFlagFootprints) != 0u;
+  const int substeps = int(pc.substeps);
+  const int x0 = int(gl_GlobalInvocationID.x) * kStrip;
+  const int y0 = int(gl_GlobalInvocationID.y) * kRows;
+  if (x0 >= kWidth || y0 >= kHeight) return;
+  const int gx0 = x0 - kHalo;  // the grid column of loaded column 0
+  const int lastRow = min(y0 + kRows, kHeight) - 1;
+
+  int sourceColumn[kLoaded];
+  [[unroll]] for (int c = 0; c < kLoaded; ++c) {
+    sourceColumn[c] = sourceIndex(gx0 + c, kWidth, kPeriodicX);
+    [[unroll]] for (int s = 0; s <= kMax; ++s) heights[s][0][c] = heights[s][1][c] = heights[s][2][c] = 0.0;
+    loadedPrev[0][c] = loadedPrev[1][c] = 0.0;
+    [[unroll]] for (int d = 0; d <= kMax + 1; ++d) factors[d][c] = 0.0;
+  }
+
+  uint nonFinite = 0u;
+  // Row r of the first iteration is the first that the strip's first row needs after `substeps` steps
+  // (one more for the slopes); the loop ends once the strip's last row is stored.
+  [[dont_unroll]] for (int r = y0 - substeps - 1; r <= lastRow + substeps + 1; ++r) {
+    const int sourceRow = sourceIndex(r, kHeight, kPeriodicY);
+    float h[kLoaded], hp[kLoaded], factor[kLoaded];
+    [[unroll]] for (int c = 0; c < kLoaded; ++c) {
+      const ivec2 q = ivec2(sourceColumn[c], sourceRow);
+      h[c] = imageLoad(heightNow, q).r;
+      hp[c] = imageLoad(heightPrev, q).r;
+      factor[c] = useFactors ? imageLoad(cellFactors, q).r : 1.0;
+    }
+    if (land) {
+      float delta[kLoaded];
+      [[unroll]] for (int c = 0; c < kLoaded; ++c) delta[c] = 0.0;
+      [[dont_unroll]] for (uint f = 0u; f < pc.footprintCount; ++f) {
+        const WaveFootprintData footprint = footprints[pc.firstFootprint + f];
+        [[unroll]] for (int c = 0; c < kLoaded; ++c)
+          delta[c] += footprintValue(footprint, vec2(sourceColumn[c], sourceRow) + 0.5);
+      }
+      [[unroll]] for (int c = 0; c < kLoaded; ++c) {
+        if (!(factor[c] < 0.0) && delta[c] != 0.0) {
+          h[c] += delta[c];
+          hp[c] += delta[c];
+        }
+      }
+    }
+    [[unroll]] for (int c = 0; c < kLoaded; ++c) {
+      // Each grid cell once: the strip's own cells, not the halo's copies.
+      if (count && c >= kHalo && c < kHalo + kStrip && gx0 + c < kWidth && r >= y0 && r <= lastRow && !waveFinite(h[c]))
+        nonFinite += 1u;
+      heights[0][0][c] = heights[0][1][c];
+      heights[0][1][c] = heights[0][2][c];
+      heights[0][2][c] = h[c];
+      loadedPrev[0][c] = loadedPrev[1][c];
+      loadedPrev[1][c] = hp[c];
+      [[unroll]] for (int d = kMax + 1; d > 0; --d) factors[d][c] = factors[d - 1][c];
+      factors[0][c] = factor[c];
+    }
+
+    advanceLevel(1, r, gx0, useFactors);
+    if (kLevels >= 2) advanceLevel(2, r, gx0, useFactors);
+    if (kLevels >= 3) advanceLevel(3, r, gx0, useFactors);
+    if (kLevels >= 4) advanceLevel(4, r, gx0, useFactors);
+
+    // Level `substeps`'s middle row is finished (the slopes need the row after it). Every level is
+    // computed whatever `substeps` is (a branch would not save the work on lavapipe, see pick); the
+    // stores take the level that `substeps` names.
+    const int ro = r - substeps - 1;
+    if (ro >= y0 && ro <= lastRow) {
+      [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c) {
+        const int gx = gx0 + c;
+        if (gx < kWidth) {
+          const float h = pick(substeps, heights[1][1][c], heights[2][1][c], heights[3][1][c], heights[4][1][c]);
+          const float hp = pick(substeps, heights[0][0][c], heights[1][0][c], heights[2][0][c], heights[3][0][c]);
+          imageStore(outNow, ivec2(gx, ro), vec4(h));
+          imageStore(outPrev, ivec2(gx, ro), vec4(hp));
+        }
+      }
+      // A loop that runs once or never rather than an if: lavapipe skips a loop that no invocation
+      // enters, while it runs an if's body masked (the surface stores would cost as much as real ones).
+      [[dont_unroll]] for (uint once = publish ? 0u : 1u; once < 1u; ++once) {
+        [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c) {
+          const int gx = gx0 + c;
+          if (gx < kWidth) {
+            // As wave_publish.comp: neighbours beyond an edge as the step sees them.
+            const float hc = clean(pick(substeps, heights[1][1][c], heights[2][1][c], heights[3][1][c], heights[4][1][c]));
+            const float hp = pick(substeps, heights[0][0][c], heights[1][0][c], heights[2][0][c], heights[3][0][c]);
+            float left = clean(pick(substeps, heights[1][1][c - 1], heights[2][1][c - 1], heights[3][1][c - 1], heights[4][1][c - 1]));
+            float right = clean(pick(substeps, heights[1][1][c + 1], heights[2][1][c + 1], heights[3][1][c + 1], heights[4][1][c + 1]));
+            float down = clean(pick(substeps, heights[1][0][c], heights[2][0][c], heights[3][0][c], heights[4][0][c]));
+            float up = clean(pick(substeps, heights[1][2][c], heights[2][2][c], heights[3][2][c], heights[4][2][c]));
+            if (!kPeriodicX && gx == 0) left = kEdgeXMin == kWaveBoundaryFixed ? 0.0 : hc;
+            if (!kPeriodicX && gx == kWidth - 1) right = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
+            if (!kPeriodicY && ro == 0) down = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
+            if (!kPeriodicY && ro == kHeight - 1) up = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
+            imageStore(surface, ivec2(gx, ro), vec4(hc, (right - left) * 0.5, (up - down) * 0.5, hc - clean(hp)));
+          }
+        }
+      }
+    }
+  }
+  if (count && nonFinite != 0u) atomicAdd(guard.nonFiniteCells, nonFinite);
+}
+
+#endif
