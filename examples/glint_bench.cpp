@@ -651,6 +651,7 @@ int main(int argc, char** argv) {
       constexpr uint32_t kFramesInFlight = 2;
       pond::PondSimulationDesc simulationDesc;
       simulationDesc.framesInFlight = kFramesInFlight;
+      simulationDesc.substepsPerDispatch = substeps;
       pond::PondSimulation simulation(gpu.context(), simulationDesc);
       pond::PondRendererDesc rendererDesc;
       rendererDesc.framesInFlight = kFramesInFlight;
@@ -721,6 +722,7 @@ int main(int argc, char** argv) {
     if (timeWater) {
       pond::PondSimulationDesc seedDesc;
       seedDesc.framesInFlight = kSeedBatch;
+      seedDesc.substepsPerDispatch = substeps;
       pond::PondSimulation seed(gpu.context(), seedDesc);
       const float frameSeconds = 1.0f / 60.0f;
       uint32_t frame = 0;

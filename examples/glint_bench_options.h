@@ -15,7 +15,7 @@ struct BenchOptions {
   bool quick = false, waveOnly = false;
   bool coldShaderCache = false;  // MESA_SHADER_CACHE_DISABLE=true before the device is created
   uint32_t runs = 0, frames = 0;  // 0: the default for the mode
-  uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column
+  uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column and the pond's
   uint32_t startupThreads = 1;    // 2: the start-up objects are created on two threads at once
   std::string only = "all";
 };
@@ -29,7 +29,7 @@ inline ParseOutcome parseBenchArguments(const std::vector<std::string>& argument
       ->check(CLI::Range(1u, 1000u));
   app.add_option("--frames", o.frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
   app.add_flag("--wave-only", o.waveOnly, "time only WaveSim (start-up, steps, the pond frame)");
-  app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column (default 0: automatic)")
+  app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column and of the pond's simulation in the pond frame and seed figures (default 0: automatic)")
       ->check(CLI::Range(0u, 4u));
   app.add_flag("--cold-shader-cache", o.coldShaderCache,
                "set MESA_SHADER_CACHE_DISABLE=true before creating the device, so that first use pays the driver's "

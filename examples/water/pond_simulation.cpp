@@ -33,6 +33,7 @@ PondSimulation::PondSimulation(glint::Context& context, const PondSimulationDesc
   wave.framesInFlight = desc.framesInFlight;
   wave.maxDropsPerFrame = 64;
   wave.maxBodies = 1;
+  wave.substepsPerDispatch = desc.substepsPerDispatch;
   sim_.emplace(orDie(glint::WaveSim::create(context, wave)));
   // The banks, the beach and the rocks that reach the surface are fixed cells.
   const std::vector<uint8_t> mask = obstacleMask(desc.gridSize, desc.gridSize);

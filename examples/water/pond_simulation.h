@@ -23,6 +23,7 @@ struct PondSimulationDesc {
   float rainPerSecond = 5.0f;   // drops per second while it rains
   bool rain = true;
   bool boat = true;
+  uint32_t substepsPerDispatch = 0;  // WaveSimDesc::substepsPerDispatch (0: automatic)
 };
 
 class PondSimulation {
