@@ -101,14 +101,16 @@ struct WaveSimDesc {
   uint32_t framesInFlight = 2;
 
   // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): currently 1 on every
-  // device, because the blocked step's pipeline is slow to create (about 250 ms on lavapipe, against
+  // device, because the blocked step's pipeline is slow to create (225-245 ms on lavapipe, against
   // about 13 ms for all of the one-step path's), which an engine should choose to pay, and GPUs are
   // unmeasured. 1: one dispatch per step (two height images).
   // 2..4: each invocation advances a strip of 16 x 64 cells that many steps in registers, loading it
   // once with a halo of 5 cells on each side, and writes it to a second pair of height images (two more
-  // R32F images, 8 bytes per cell; the pair stateImages() names alternates). On lavapipe that is 1.0-2.2
-  // times the bare stencil's cells per second at 4 steps a dispatch (glint-bench; the one-step path:
-  // 1.1-1.4). The kernel is shaped for CPU devices; on a GPU its register windows would likely spill.
+  // R32F images, 8 bytes per cell; the pair stateImages() names alternates). On lavapipe that is 1.1-1.6
+  // times the bare stencil's cells per second at 4 steps a dispatch from 512^2 up (1.5-2.2 at 128^2;
+  // glint-bench), about what the one-step path reaches (1.2-1.4); a dispatch costs the same for any
+  // step count up to this limit, so 4 pays best. The kernel is shaped for CPU devices; on a GPU its
+  // register windows (about 650 floats an invocation) would likely spill.
   // Every boundary mode, obstacles, damping and disturbances work either way, and the results are the
   // same bit for bit (tests/test_wave_blocking.cpp: tolerance 0): each cell is computed by the same
   // operations in the same order, and cells beyond an edge are supplied by the edge rule (periodic: the
