@@ -513,8 +513,8 @@ Status WaveSim::State::createPipelines() {
   const bool blocking = derived.substeps > 1;
   std::span<const VkDescriptorSetLayoutBinding> stepSpan = stepBindings;
   if (blocking) {
-    // One pipeline serves every variant: the substep count and the options are push constants (uniform
-    // branches), so create() compiles one shader instead of four.
+    // One pipeline serves every dispatch: the levels it computes are substepsPerDispatch (a
+    // specialization constant), and each dispatch's step count and options are push constants.
     stepSpan = blockedBindings;
     // A workgroup is one row of strips: one lavapipe subgroup (8 lanes) on a CPU device, where more
     // strips per workgroup would only leave small grids with fewer workgroups than threads; two

@@ -35,7 +35,8 @@ GLINT_CONST uint kWaveBoundaryFixed = 1;
 GLINT_CONST uint kWaveBoundaryPeriodic = 2;
 GLINT_CONST uint kWaveBoundaryAbsorbing = 3;
 GLINT_CONST uint kWaveBoundarySponge = 4;
-// Workgroup edge of every wave pass (a specialization constant, so this is only the default).
+// Workgroup edge of every wave pass but the blocked step (a specialization constant, so this is only the
+// default; the blocked step's workgroup is one row of strips, see kWaveBlockStrip).
 GLINT_CONST uint kWaveGroupSize = 16;
 // Cells each invocation of the one-step pass (wave_step.comp) and of the publish pass handles, a column
 // of them: a workgroup of kWaveGroupSize x kWaveGroupSize invocations covers kWaveGroupSize x
@@ -62,7 +63,7 @@ struct WaveStepConstants {
   float murDiagonalCoefficient;  // the same with C / sqrt(2), for corners between two absorbing edges
   uint flags;                    // kWaveBlockFlag* bits (the one-step pass reads kWaveBlockFlagCount only)
   // The blocked step (wave_step_blocked.comp) only:
-  uint substeps;                 // steps this dispatch advances, 1..kWaveMaxSubsteps
+  uint substeps;                 // steps this dispatch advances, 1..the pipeline's kWaveSpecBlockLevels
   uint firstFootprint;           // footprints landed as the strip loads (kWaveBlockFlagFootprints)
   uint footprintCount;
 };

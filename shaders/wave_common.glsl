@@ -1,6 +1,7 @@
 // Private to glint's wave passes (not installed): the grid's specialization constants, the rule for a
-// neighbour beyond an edge (glint::WaveBoundary) and the finiteness test of the non-finite guard.
-// The includer defines nothing; it must include shader_interface.h first.
+// neighbour beyond an edge (glint::WaveBoundary), which edges are absorbing, the finiteness test of the
+// non-finite guard and the footprints' displacement.
+// The includer may define GLINT_WAVE_NO_ABSORBING (see kAbsXMin); it must include shader_interface.h first.
 #ifndef GLINT_WAVE_COMMON_GLSL
 #define GLINT_WAVE_COMMON_GLSL
 
@@ -32,6 +33,33 @@ void zeroBeyondFixedEdges(ivec2 p, inout float left, inout float right, inout fl
   if (kEdgeXMax == kWaveBoundaryFixed && p.x == kWidth - 1) right = 0.0;
   if (kEdgeYMin == kWaveBoundaryFixed && p.y == 0) down = 0.0;
   if (kEdgeYMax == kWaveBoundaryFixed && p.y == kHeight - 1) up = 0.0;
+}
+
+// Which edges are absorbing (Mur's rule). The step passes come in builds without Mur's edge code
+// (GLINT_WAVE_NO_ABSORBING, for descriptions without an absorbing edge): code behind a false
+// specialization constant is not free on lavapipe at pipeline creation (README, Performance).
+#ifdef GLINT_WAVE_NO_ABSORBING
+const bool kAbsXMin = false, kAbsXMax = false, kAbsYMin = false, kAbsYMax = false;
+#else
+const bool kAbsXMin = kEdgeXMin == kWaveBoundaryAbsorbing;
+const bool kAbsXMax = kEdgeXMax == kWaveBoundaryAbsorbing;
+const bool kAbsYMin = kEdgeYMin == kWaveBoundaryAbsorbing;
+const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
+#endif
+
+// A queued footprint's displacement (a drop, or a body's old or new pose) at a cell centre, as
+// glint::reference::WaveFootprint gives it: the disturbance pass and the blocked step land them alike.
+float footprintValue(WaveFootprintData f, vec2 centre) {
+  float dx = centre.x - f.x;
+  float dy = centre.y - f.y;
+  // f.unused holds the half size of the footprint's bounding box plus a cell: beyond it the value is 0.
+  if (abs(dx) > f.unused || abs(dy) > f.unused) return 0.0;
+  float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
+  float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
+  float q = u * u + w * w;
+  if (!(q < 1.0)) return 0.0;
+  float t = 1.0 - q;
+  return f.scale * (t * t);
 }
 
 #endif

@@ -21,17 +21,6 @@ layout(binding = 5, GLINT_WAVE_BLEND_FORMAT) uniform image2D blend;
 layout(push_constant) uniform Block { WaveDisturbConstants pushed; };
 WaveDisturbConstants pc;  // = pushed, read once at the top of main (shader_interface.h says why)
 
-float footprintValue(WaveFootprintData f, vec2 centre) {
-  float dx = centre.x - f.x;
-  float dy = centre.y - f.y;
-  float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
-  float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
-  float q = u * u + w * w;
-  if (!(q < 1.0)) return 0.0;
-  float t = 1.0 - q;
-  return f.scale * (t * t);
-}
-
 void spongeBand(uint mode, int distance, inout float sigma) {
   if (mode != kWaveBoundarySponge || distance >= kSpongeWidth) return;
   float t = float(kSpongeWidth - distance) * pc.spongeInverseWidth;

@@ -36,17 +36,9 @@ WaveStepConstants pc;  // = pushed, read once at the top of main (shader_interfa
 uint nonFiniteHere = 0u;
 void noteHeight(float h) { nonFiniteHere += waveFinite(h) ? 0u : 1u; }
 
-// Code behind a false specialization constant is not free on lavapipe at pipeline creation, and Mur's
-// edge writes are eight sites in every row of the unrolled column: descriptions without an absorbing
-// edge use a build without them, which creates about a quarter faster (README, Performance).
-#ifdef GLINT_WAVE_NO_ABSORBING
-const bool kAbsXMin = false, kAbsXMax = false, kAbsYMin = false, kAbsYMax = false;
-#else
-const bool kAbsXMin = kEdgeXMin == kWaveBoundaryAbsorbing;
-const bool kAbsXMax = kEdgeXMax == kWaveBoundaryAbsorbing;
-const bool kAbsYMin = kEdgeYMin == kWaveBoundaryAbsorbing;
-const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
-#endif
+// Mur's edge writes are eight sites in every row of the unrolled column: descriptions without an
+// absorbing edge use the build without them (kAbsXMin, wave_common.glsl), which creates about a quarter
+// faster (README, Performance).
 float cellFactor(ivec2 p) { return kCellFactors ? imageLoad(cellFactors, p).r : 1.0; }
 
 float updateCell(ivec2 p, float hc, float down, float up) {

@@ -20,8 +20,9 @@
 // it: their bounds are constants), so the windows need no indexed memory. A loop bound that depended on
 // an outer loop's variable stopped the unrolling, and the step ran at a third of the bare stencil's speed.
 //
-// Level s of column c is exact when c is at least s from the loaded border, so a halo of kMax + 1 leaves
-// the strip exact after kMax steps with one more column for the slopes the surface publishes. Every cell
+// Level s of column c is exact when c is at least s from the loaded border (an absorbing edge cell too:
+// its inward neighbour is then exact as well), so a halo of kMax + 1 leaves the strip exact after kMax
+// steps with one more column for the slopes the surface publishes. Every cell
 // is computed by the operations of wave_step.glsl in the same order, so the results are the one-step
 // path's bit for bit (tests/test_wave_blocking.cpp): beyond a reflective, sponge, absorbing or fixed edge
 // the edge rule supplies the neighbour (cells beyond it are computed from clamped loads and never read),
@@ -58,33 +59,12 @@ const int kLoaded = kStrip + 2 * kHalo;
 
 const bool kPeriodicX = kEdgeXMin == kWaveBoundaryPeriodic;  // checkEdges: both edges or neither
 const bool kPeriodicY = kEdgeYMin == kWaveBoundaryPeriodic;
-#ifdef GLINT_WAVE_NO_ABSORBING
-const bool kAbsXMin = false, kAbsXMax = false, kAbsYMin = false, kAbsYMax = false;
-#else
-const bool kAbsXMin = kEdgeXMin == kWaveBoundaryAbsorbing;
-const bool kAbsXMax = kEdgeXMax == kWaveBoundaryAbsorbing;
-const bool kAbsYMin = kEdgeYMin == kWaveBoundaryAbsorbing;
-const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
-#endif
 
 // heights[s][k][c]: level s (0: h as loaded, s: after s substeps) of column c, at rows (newest - 2,
 // newest - 1, newest) for k = 0, 1, 2, where level s's newest row is s rows above the newest loaded one.
 float heights[kMax + 1][3][kLoaded];
 float loadedPrev[2][kLoaded];      // h_prev as loaded: rows r - 1, r (r: the newest loaded row)
 float factors[kMax + 2][kLoaded];  // factors[d]: the cell factors of row r - d
-
-float footprintValue(WaveFootprintData f, vec2 centre) {
-  float dx = centre.x - f.x;
-  float dy = centre.y - f.y;
-  // f.unused holds the half size of the footprint's bounding box plus a cell: beyond it the value is 0.
-  if (abs(dx) > f.unused || abs(dy) > f.unused) return 0.0;
-  float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
-  float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
-  float q = u * u + w * w;
-  if (!(q < 1.0)) return 0.0;
-  float t = 1.0 - q;
-  return f.scale * (t * t);
-}
 
 float clean(float value) { return waveFinite(value) ? value : 0.0; }
 
@@ -137,26 +117,30 @@ void advanceLevel(const int s, const int r, const int gx0, const bool useFactors
       // Selects, not branches: lavapipe masks every register write under a branch.
       next[c] = factors[s][c] < 0.0 || !waveFinite(hn) ? 0.0 : hn;  // an obstacle, or the guard
     }
-    // Absorbing x edges, from the inward neighbour in this row.
+    // Absorbing x edges, from the inward neighbour in this row. Over the level's whole exact range: an
+    // edge cell in the last exact column still feeds the next levels (and at the last level the slopes).
+    // The inward neighbour is exact too whenever the edge cell lies in that range (the first edge
+    // lies left of every strip's own cells, the last one right of them), so the tests on c only keep
+    // the reads inside the level's columns.
     if (kAbsXMin || kAbsXMax) {
-      [[unroll]] for (int c = s + 1; c < kLoaded - s - 1; ++c) {
+      [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
         const int gx = gx0 + c;
-        if (kAbsXMin && gx == 0)
+        if (kAbsXMin && c + 1 < kLoaded - s && gx == 0)
           next[c] = murValue(heights[s - 1][1][c + 1], next[c + 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
-        if (kAbsXMax && gx == kWidth - 1)
+        if (kAbsXMax && c > s && gx == kWidth - 1)
           next[c] = murValue(heights[s - 1][1][c - 1], next[c - 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
       }
     }
     // An absorbing last row, from the row before it (level s's newest row so far); its corners
     // between two absorbing edges from the diagonal neighbour.
     if (kAbsYMax && gy == kHeight - 1) {
-      [[unroll]] for (int c = s + 1; c < kLoaded - s - 1; ++c) {
+      [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
         const int gx = gx0 + c;
         float value = murValue(heights[s - 1][0][c], heights[s][2][c], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
-        if (kAbsXMin && gx == 0)
+        if (kAbsXMin && c + 1 < kLoaded - s && gx == 0)
           value = murValue(heights[s - 1][0][c + 1], heights[s][2][c + 1], heights[s - 1][1][c], factors[s][c],
                            pc.murDiagonalCoefficient);
-        if (kAbsXMax && gx == kWidth - 1)
+        if (kAbsXMax && c > s && gx == kWidth - 1)
           value = murValue(heights[s - 1][0][c - 1], heights[s][2][c - 1], heights[s - 1][1][c], factors[s][c],
                            pc.murDiagonalCoefficient);
         next[c] = value;
@@ -170,13 +154,13 @@ void advanceLevel(const int s, const int r, const int gx0, const bool useFactors
     // An absorbing first row, now that the second row of this level is known (its slot 1; the second
     // row is slot 2). No level has read it yet: level s + 1 computes the first row next.
     if (kAbsYMin && gy == 1) {
-      [[unroll]] for (int c = s + 1; c < kLoaded - s - 1; ++c) {
+      [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
         const int gx = gx0 + c;
         float value = murValue(heights[s - 1][1][c], heights[s][2][c], heights[s - 1][0][c], factors[s + 1][c], pc.murCoefficient);
-        if (kAbsXMin && gx == 0)
+        if (kAbsXMin && c + 1 < kLoaded - s && gx == 0)
           value = murValue(heights[s - 1][1][c + 1], heights[s][2][c + 1], heights[s - 1][0][c], factors[s + 1][c],
                            pc.murDiagonalCoefficient);
-        if (kAbsXMax && gx == kWidth - 1)
+        if (kAbsXMax && c > s && gx == kWidth - 1)
           value = murValue(heights[s - 1][1][c - 1], heights[s][2][c - 1], heights[s - 1][0][c], factors[s + 1][c],
                            pc.murDiagonalCoefficient);
         heights[s][1][c] = value;

@@ -61,8 +61,9 @@ void compare(const Setup& setup, uint32_t substeps) {
   INFO("set-up: " << setup.name << ", substepsPerDispatch = " << substeps);
   WaveSimDesc desc;
   // Two workgroups of strips across (128 cells each, the second partial) and two strips down (64 rows
-  // each, the second partial): every kind of border between blocked strips.
-  desc.width = 150;
+  // each, the second partial): every kind of border between blocked strips. 145 = 9 x 16 + 1: the
+  // last column lies in the halo of the strip before it, so that strip computes that edge cell too.
+  desc.width = 145;
   desc.height = 70;
   desc.courantSquared = 0.45f;
   desc.dampingPerSecond = 0.06f;
@@ -82,7 +83,10 @@ void compare(const Setup& setup, uint32_t substeps) {
   const std::vector<float> h0 = test::randomField(desc.width, desc.height, 11, 1.0f);
   const std::vector<float> hp0 = test::randomField(desc.width, desc.height, 12, 0.9f);
   for (WaveSim* sim : sims) GLINT_REQUIRE_OK(sim->setState(h0, hp0));
-  const uint32_t stepsPerFrame[] = {7, 1, 2, 4, 5, 0, 3, 9, 2, 6};
+  // Dispatches of 1 to 4 steps; the surface is compared after every frame, since each record's last
+  // dispatch publishes (with a limit of 4, frames of 4 and 8 steps publish from a 4-step dispatch).
+  const uint32_t stepsPerFrame[] = {7, 1, 2, 4, 5, 0, 3, 9, 2, 6, 8};
+  size_t surfaceDifferences = 0;  // summed over the frames
   uint32_t total = 0;
   for (uint32_t frame = 0; frame < std::size(stepsPerFrame); ++frame) {
     for (WaveSim* sim : sims) {
@@ -104,12 +108,15 @@ void compare(const Setup& setup, uint32_t substeps) {
       for (WaveSim* sim : sims) sim->recordSteps(cmd, stepsPerFrame[frame]);
     }));
     total += stepsPerFrame[frame];
+    const std::vector<glm::vec4> surfaceA = test::readSurface(*sims[0]);
+    const std::vector<glm::vec4> surfaceB = test::readSurface(*sims[1]);
+    for (size_t i = 0; i < surfaceA.size(); ++i)
+      if (surfaceA[i] != surfaceB[i]) ++surfaceDifferences;
   }
+  CHECK(surfaceDifferences == 0);
   for (WaveSim* sim : sims) REQUIRE(sim->stepsRecorded() == total);
   const test::HeightField stateA = test::readState(*sims[0]);
   const test::HeightField stateB = test::readState(*sims[1]);
-  const std::vector<glm::vec4> surfaceA = test::readSurface(*sims[0]);
-  const std::vector<glm::vec4> surfaceB = test::readSurface(*sims[1]);
   std::printf("wave blocked (%u) vs one step per dispatch, %-22s after %u steps: max |diff| %.3g (h), %.3g (h_prev); "
               "max |h| %.3g; non-finite %u / %u\n",
               substeps, setup.name, total, test::maxAbsDifference(stateA.current, stateB.current),
@@ -118,10 +125,6 @@ void compare(const Setup& setup, uint32_t substeps) {
   REQUIRE(stateA.current.size() == stateB.current.size());
   CHECK(std::memcmp(stateA.current.data(), stateB.current.data(), stateA.current.size() * sizeof(float)) == 0);
   CHECK(std::memcmp(stateA.previous.data(), stateB.previous.data(), stateA.previous.size() * sizeof(float)) == 0);
-  size_t surfaceDifferences = 0;
-  for (size_t i = 0; i < surfaceA.size(); ++i)
-    if (surfaceA[i] != surfaceB[i]) ++surfaceDifferences;
-  CHECK(surfaceDifferences == 0);
   CHECK(sims[0]->nonFiniteCellsWhenIdle() == sims[1]->nonFiniteCellsWhenIdle());
   if (setup.blend) CHECK(sims[0]->nonFiniteCellsWhenIdle() == 1);  // the one infinite splash
   CHECK(test::maxAbs(stateA.current) > 1e-3);  // still moving: dead water would match trivially
@@ -139,6 +142,7 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit, every boundary
       {"sponge", WaveEdges::all(WaveBoundary::sponge)},
       {"mixed", {WaveBoundary::absorbing, WaveBoundary::sponge, WaveBoundary::fixed, WaveBoundary::reflective}},
       {"absorbing x, periodic y", {WaveBoundary::absorbing, WaveBoundary::absorbing, WaveBoundary::periodic, WaveBoundary::periodic}},
+      {"periodic x, absorbing y", {WaveBoundary::periodic, WaveBoundary::periodic, WaveBoundary::absorbing, WaveBoundary::absorbing}},
   };
   for (const Setup& setup : setups) compare(setup, 4);
 }
