@@ -155,6 +155,9 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
       {"no blend, reflective", WaveEdges::all(WaveBoundary::reflective), true, false},
       {"everything, mixed", {WaveBoundary::sponge, WaveBoundary::absorbing, WaveBoundary::reflective, WaveBoundary::fixed}, true, true},
   };
-  for (const Setup& setup : setups)
-    for (uint32_t substeps : {4u, 2u, 3u}) compare(setup, substeps);
+  // Every set-up at the largest limit; the smaller limits (the pipeline's level count is a specialization
+  // constant) with the set-up that has every kind of edge. Each blocked pipeline costs about 0.25 s to
+  // create on lavapipe, and several times that to compile on a machine whose shader cache is cold.
+  for (const Setup& setup : setups) compare(setup, 4);
+  for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps);
 }
