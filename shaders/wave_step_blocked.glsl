@@ -74,6 +74,16 @@ int sourceIndex(int i, int size, bool periodic) {
   return periodic ? (i + 8 * kLoaded * size) % size : clamp(i, 0, size - 1);
 }
 
+// The neighbours of cell (gx, gy) beyond a non-periodic edge, as wave_step.glsl's clamped loads and
+// zeroBeyondFixedEdges give them: the cell itself, or 0 beyond a fixed edge. (The loaded columns and
+// rows beyond an edge evolve as copies of nothing, so they are never read.)
+void edgeRule(int gx, int gy, float hc, inout float left, inout float right, inout float down, inout float up) {
+  if (!kPeriodicX && gx == 0) left = kEdgeXMin == kWaveBoundaryFixed ? 0.0 : hc;
+  if (!kPeriodicX && gx == kWidth - 1) right = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
+  if (!kPeriodicY && gy == 0) down = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
+  if (!kPeriodicY && gy == kHeight - 1) up = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
+}
+
 // Mur's value for an absorbing edge cell from its inward neighbour's old (hIn) and new (inNew) heights,
 // as wave_step.glsl's writeMurCell computes it.
 float murValue(float hIn, float inNew, float hEdge, float edgeFactor, float coefficient) {
@@ -85,6 +95,26 @@ float murValue(float hIn, float inNew, float hEdge, float edgeFactor, float coef
   return value;
 }
 
+// Mur's value for column c of an absorbing edge row at level s, from the inward row: its old heights
+// heights[s - 1][inSlot] and new heights heights[s][2], the edge row's old heights heights[s - 1][edgeSlot]
+// and the edge cell's factor. A corner between two absorbing edges takes its diagonal neighbour. The
+// tests on c keep the reads inside the level's exact columns (see the x edges in advanceLevel).
+float murRowCell(const int s, const int c, const int gx0, const int inSlot, const int edgeSlot, float edgeFactor) {
+  const int gx = gx0 + c;
+  float hIn = heights[s - 1][inSlot][c], inNew = heights[s][2][c], coefficient = pc.murCoefficient;
+  if (kAbsXMin && c + 1 < kLoaded - s && gx == 0) {
+    hIn = heights[s - 1][inSlot][c + 1];
+    inNew = heights[s][2][c + 1];
+    coefficient = pc.murDiagonalCoefficient;
+  }
+  if (kAbsXMax && c > s && gx == kWidth - 1) {
+    hIn = heights[s - 1][inSlot][c - 1];
+    inNew = heights[s][2][c - 1];
+    coefficient = pc.murDiagonalCoefficient;
+  }
+  return murValue(hIn, inNew, heights[s - 1][edgeSlot][c], edgeFactor, coefficient);
+}
+
 // Level n's value of four, n = 1..4: selects, since lavapipe runs every case of a branch (masked).
 float pick(int n, float one, float two, float three, float four) {
   return n == 1 ? one : (n == 2 ? two : (n == 3 ? three : four));
@@ -92,80 +122,56 @@ float pick(int n, float one, float two, float three, float four) {
 
 // Level s's row r - s (see main).
 void advanceLevel(const int s, const int r, const int gx0, const bool useFactors) {
-    const int gy = r - s;  // the row level s computes
-    float next[kLoaded];
-    // Columns nearer the loaded border than s are not exact at this level and never read.
+  const int gy = r - s;  // the row level s computes
+  float next[kLoaded];
+  // Columns nearer the loaded border than s are not exact at this level and never read.
+  [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
+    const int gx = gx0 + c;
+    const float hc = heights[s - 1][1][c];
+    const float hpc = s == 1 ? loadedPrev[0][c] : heights[max(s - 2, 0)][0][c];
+    float left = heights[s - 1][1][c - 1];
+    float right = heights[s - 1][1][c + 1];
+    float down = heights[s - 1][0][c];
+    float up = heights[s - 1][2][c];
+    edgeRule(gx, gy, hc, left, right, down, up);
+    const float sum = ((left + right) + down) + up;
+    const float laplacian = sum - 4.0 * hc;
+    float v = (hc - hpc) + pc.courantSquared * laplacian;
+    v *= pc.dampingPerStep;
+    if (useFactors) v *= factors[s][c];
+    const float hn = hc + v;
+    // Selects, not branches: lavapipe masks every register write under a branch.
+    next[c] = factors[s][c] < 0.0 || !waveFinite(hn) ? 0.0 : hn;  // an obstacle, or the guard
+  }
+  // Absorbing x edges, from the inward neighbour in this row. Over the level's whole exact range: an
+  // edge cell in the last exact column still feeds the next levels (and at the last level the slopes).
+  // The inward neighbour is exact too whenever the edge cell lies in that range (the first edge
+  // lies left of every strip's own cells, the last one right of them), so the tests on c only keep
+  // the reads inside the level's columns.
+  if (kAbsXMin || kAbsXMax) {
     [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
       const int gx = gx0 + c;
-      const float hc = heights[s - 1][1][c];
-      const float hpc = s == 1 ? loadedPrev[0][c] : heights[max(s - 2, 0)][0][c];
-      float left = heights[s - 1][1][c - 1];
-      float right = heights[s - 1][1][c + 1];
-      float down = heights[s - 1][0][c];
-      float up = heights[s - 1][2][c];
-      // Beyond a non-periodic edge: the edge cell itself (clamped), or 0 beyond a fixed edge.
-      if (!kPeriodicX && gx == 0) left = kEdgeXMin == kWaveBoundaryFixed ? 0.0 : hc;
-      if (!kPeriodicX && gx == kWidth - 1) right = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
-      if (!kPeriodicY && gy == 0) down = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
-      if (!kPeriodicY && gy == kHeight - 1) up = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
-      const float sum = ((left + right) + down) + up;
-      const float laplacian = sum - 4.0 * hc;
-      float v = (hc - hpc) + pc.courantSquared * laplacian;
-      v *= pc.dampingPerStep;
-      if (useFactors) v *= factors[s][c];
-      const float hn = hc + v;
-      // Selects, not branches: lavapipe masks every register write under a branch.
-      next[c] = factors[s][c] < 0.0 || !waveFinite(hn) ? 0.0 : hn;  // an obstacle, or the guard
+      if (kAbsXMin && c + 1 < kLoaded - s && gx == 0)
+        next[c] = murValue(heights[s - 1][1][c + 1], next[c + 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
+      if (kAbsXMax && c > s && gx == kWidth - 1)
+        next[c] = murValue(heights[s - 1][1][c - 1], next[c - 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
     }
-    // Absorbing x edges, from the inward neighbour in this row. Over the level's whole exact range: an
-    // edge cell in the last exact column still feeds the next levels (and at the last level the slopes).
-    // The inward neighbour is exact too whenever the edge cell lies in that range (the first edge
-    // lies left of every strip's own cells, the last one right of them), so the tests on c only keep
-    // the reads inside the level's columns.
-    if (kAbsXMin || kAbsXMax) {
-      [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
-        const int gx = gx0 + c;
-        if (kAbsXMin && c + 1 < kLoaded - s && gx == 0)
-          next[c] = murValue(heights[s - 1][1][c + 1], next[c + 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
-        if (kAbsXMax && c > s && gx == kWidth - 1)
-          next[c] = murValue(heights[s - 1][1][c - 1], next[c - 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
-      }
-    }
-    // An absorbing last row, from the row before it (level s's newest row so far); its corners
-    // between two absorbing edges from the diagonal neighbour.
-    if (kAbsYMax && gy == kHeight - 1) {
-      [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
-        const int gx = gx0 + c;
-        float value = murValue(heights[s - 1][0][c], heights[s][2][c], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
-        if (kAbsXMin && c + 1 < kLoaded - s && gx == 0)
-          value = murValue(heights[s - 1][0][c + 1], heights[s][2][c + 1], heights[s - 1][1][c], factors[s][c],
-                           pc.murDiagonalCoefficient);
-        if (kAbsXMax && c > s && gx == kWidth - 1)
-          value = murValue(heights[s - 1][0][c - 1], heights[s][2][c - 1], heights[s - 1][1][c], factors[s][c],
-                           pc.murDiagonalCoefficient);
-        next[c] = value;
-      }
-    }
-    [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
-      heights[s][0][c] = heights[s][1][c];
-      heights[s][1][c] = heights[s][2][c];
-      heights[s][2][c] = next[c];
-    }
-    // An absorbing first row, now that the second row of this level is known (its slot 1; the second
-    // row is slot 2). No level has read it yet: level s + 1 computes the first row next.
-    if (kAbsYMin && gy == 1) {
-      [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
-        const int gx = gx0 + c;
-        float value = murValue(heights[s - 1][1][c], heights[s][2][c], heights[s - 1][0][c], factors[s + 1][c], pc.murCoefficient);
-        if (kAbsXMin && c + 1 < kLoaded - s && gx == 0)
-          value = murValue(heights[s - 1][1][c + 1], heights[s][2][c + 1], heights[s - 1][0][c], factors[s + 1][c],
-                           pc.murDiagonalCoefficient);
-        if (kAbsXMax && c > s && gx == kWidth - 1)
-          value = murValue(heights[s - 1][1][c - 1], heights[s][2][c - 1], heights[s - 1][0][c], factors[s + 1][c],
-                           pc.murDiagonalCoefficient);
-        heights[s][1][c] = value;
-      }
-    }
+  }
+  // An absorbing last row, from the row before it (level s's newest row so far); its corners
+  // between two absorbing edges from the diagonal neighbour.
+  if (kAbsYMax && gy == kHeight - 1) {
+    [[unroll]] for (int c = s; c < kLoaded - s; ++c) next[c] = murRowCell(s, c, gx0, 0, 1, factors[s][c]);
+  }
+  [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
+    heights[s][0][c] = heights[s][1][c];
+    heights[s][1][c] = heights[s][2][c];
+    heights[s][2][c] = next[c];
+  }
+  // An absorbing first row, now that the second row of this level is known (its slot 1; the second
+  // row is slot 2). No level has read it yet: level s + 1 computes the first row next.
+  if (kAbsYMin && gy == 1) {
+    [[unroll]] for (int c = s; c < kLoaded - s; ++c) heights[s][1][c] = murRowCell(s, c, gx0, 1, 0, factors[s + 1][c]);
+  }
 }
 
 void main() {
@@ -239,13 +245,17 @@ void main() {
     // stores take the level that `substeps` names.
     const int ro = r - substeps - 1;
     if (ro >= y0 && ro <= lastRow) {
+      // Row ro at that level, with a column beyond the strip on each side for the slopes, and h_prev.
+      float done[kLoaded], donePrev[kLoaded];
+      [[unroll]] for (int c = kHalo - 1; c <= kHalo + kStrip; ++c)
+        done[c] = pick(substeps, heights[1][1][c], heights[2][1][c], heights[3][1][c], heights[4][1][c]);
+      [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c)
+        donePrev[c] = pick(substeps, heights[0][0][c], heights[1][0][c], heights[2][0][c], heights[3][0][c]);
       [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c) {
         const int gx = gx0 + c;
         if (gx < kWidth) {
-          const float h = pick(substeps, heights[1][1][c], heights[2][1][c], heights[3][1][c], heights[4][1][c]);
-          const float hp = pick(substeps, heights[0][0][c], heights[1][0][c], heights[2][0][c], heights[3][0][c]);
-          imageStore(outNow, ivec2(gx, ro), vec4(h));
-          imageStore(outPrev, ivec2(gx, ro), vec4(hp));
+          imageStore(outNow, ivec2(gx, ro), vec4(done[c]));
+          imageStore(outPrev, ivec2(gx, ro), vec4(donePrev[c]));
         }
       }
       // A loop that runs once or never rather than an if: lavapipe skips a loop that no invocation
@@ -255,17 +265,13 @@ void main() {
           const int gx = gx0 + c;
           if (gx < kWidth) {
             // As wave_publish.comp: neighbours beyond an edge as the step sees them.
-            const float hc = clean(pick(substeps, heights[1][1][c], heights[2][1][c], heights[3][1][c], heights[4][1][c]));
-            const float hp = pick(substeps, heights[0][0][c], heights[1][0][c], heights[2][0][c], heights[3][0][c]);
-            float left = clean(pick(substeps, heights[1][1][c - 1], heights[2][1][c - 1], heights[3][1][c - 1], heights[4][1][c - 1]));
-            float right = clean(pick(substeps, heights[1][1][c + 1], heights[2][1][c + 1], heights[3][1][c + 1], heights[4][1][c + 1]));
+            const float hc = clean(done[c]);
+            float left = clean(done[c - 1]);
+            float right = clean(done[c + 1]);
             float down = clean(pick(substeps, heights[1][0][c], heights[2][0][c], heights[3][0][c], heights[4][0][c]));
             float up = clean(pick(substeps, heights[1][2][c], heights[2][2][c], heights[3][2][c], heights[4][2][c]));
-            if (!kPeriodicX && gx == 0) left = kEdgeXMin == kWaveBoundaryFixed ? 0.0 : hc;
-            if (!kPeriodicX && gx == kWidth - 1) right = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
-            if (!kPeriodicY && ro == 0) down = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
-            if (!kPeriodicY && ro == kHeight - 1) up = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
-            imageStore(surface, ivec2(gx, ro), vec4(hc, (right - left) * 0.5, (up - down) * 0.5, hc - clean(hp)));
+            edgeRule(gx, ro, hc, left, right, down, up);
+            imageStore(surface, ivec2(gx, ro), vec4(hc, (right - left) * 0.5, (up - down) * 0.5, hc - clean(donePrev[c])));
           }
         }
       }
