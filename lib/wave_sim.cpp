@@ -172,7 +172,7 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
 
   Derived derived;
   derived.substeps = desc.substepsPerDispatch;
-  // Automatic is one step per dispatch for now: the blocked step's pipeline takes about 250 ms to create
+  // Automatic is one step per dispatch for now: the blocked step's pipeline takes 225-245 ms to create
   // on lavapipe (see WaveSimDesc::substepsPerDispatch), and no GPU has been measured yet.
   if (derived.substeps == 0) derived.substeps = 1;
   derived.stepRate = desc.stepRate;

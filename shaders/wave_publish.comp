@@ -18,8 +18,9 @@ float heightAt(int x, int y) { return clean(imageLoad(heightNow, ivec2(x, y)).r)
 void main() {
   // As in wave_step.glsl, each invocation writes a column of kWaveStepRows cells; column[j] holds the
   // height at row y0 - 1 + j as the step reads it (neighbourIndex; zeroBeyondFixedEdges then gives 0
-  // beyond a fixed edge, as in the step's updateCell), so the vertical slopes reuse loads. Selects, not a branch per neighbour: a branching edge rule at each of
-  // the column's 14 loads made this pipeline the slowest of WaveSim's to create on lavapipe.
+  // beyond a fixed edge, as in the step's updateCell), so the vertical slopes reuse loads. Selects, not
+  // a branch per neighbour: a branching edge rule at each of the column's 14 loads made this pipeline
+  // the slowest of WaveSim's to create on lavapipe.
   const int x = int(gl_GlobalInvocationID.x);
   const int y0 = int(gl_GlobalInvocationID.y) * int(kWaveStepRows);
   if (x >= kWidth || y0 >= kHeight) return;
