@@ -8,6 +8,7 @@
 #include <glint_shaders/wave_step_blocked_no_absorbing_comp.spv.h>
 #include <glint_shaders/wave_step_comp.spv.h>
 #include <glint_shaders/wave_step_no_absorbing_comp.spv.h>
+#include <glint_shaders/wave_step_tiled_comp.spv.h>
 
 #include <algorithm>
 #include <cmath>
@@ -93,7 +94,11 @@ struct Derived {
   float dampingPerStep = 1;
   double stepRate = 60;
   uint32_t substeps = 1;  // at most this many steps per dispatch; 1: the one-step path
+  WaveBlockedKernel blockedKernel = WaveBlockedKernel::registerStrips;  // resolved: never automatic
 };
+
+// What the shared-tile kernel keeps in shared memory: h, h_prev and the cell factors of a tile and its halo.
+constexpr uint32_t kTileSharedBytes = 3 * gpu::kWaveBlockTileSide * gpu::kWaveBlockTileSide * sizeof(float);
 
 Status checkEdges(const WaveSimDesc& desc) {
   const WaveEdges& e = desc.edges;
@@ -168,10 +173,25 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
   if (desc.substepsPerDispatch > gpu::kWaveMaxSubsteps)
     return invalid("WaveSimDesc.substepsPerDispatch = " + std::to_string(desc.substepsPerDispatch) +
                    ": must be from 0 (automatic) to " + std::to_string(gpu::kWaveMaxSubsteps));
+  if (desc.blockedKernel > WaveBlockedKernel::sharedTiles)
+    return invalid("WaveSimDesc.blockedKernel = " + std::to_string(uint32_t(desc.blockedKernel)) +
+                   ": must be automatic (0), registerStrips (1) or sharedTiles (2)");
   if (Status status = checkEdges(desc); !status) return status;
 
   Derived derived;
   derived.substeps = desc.substepsPerDispatch;
+  const uint32_t sharedLimit = context.properties.limits.maxComputeSharedMemorySize;
+  const bool tilesFit = sharedLimit >= kTileSharedBytes;
+  if (desc.substepsPerDispatch > 1 && desc.blockedKernel == WaveBlockedKernel::sharedTiles && !tilesFit)
+    return Status::error(ErrorCode::missingFeature,
+                         "WaveSimDesc.blockedKernel = sharedTiles: the kernel needs " + std::to_string(kTileSharedBytes) +
+                             " bytes of compute shared memory and this device has " + std::to_string(sharedLimit) +
+                             " (use registerStrips or automatic)");
+  derived.blockedKernel = desc.blockedKernel;
+  if (derived.blockedKernel == WaveBlockedKernel::automatic)
+    derived.blockedKernel = context.properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU && tilesFit
+                                ? WaveBlockedKernel::sharedTiles
+                                : WaveBlockedKernel::registerStrips;
   // Automatic is one step per dispatch for now: the blocked step's pipeline takes 225-245 ms to create
   // on lavapipe (see WaveSimDesc::substepsPerDispatch), and no GPU has been measured yet.
   if (derived.substeps == 0) derived.substeps = 1;
@@ -307,7 +327,7 @@ struct WaveSim::State {
   // do not.
   detail::ComputePipeline step[2];
   detail::ComputePipeline blocked;   // derived.substeps > 1
-  uint32_t blockGroup = 0;           // the blocked step's invocations per workgroup (strips in a row)
+  uint32_t blockGroup = 0;           // the register-strip kernel's invocations per workgroup (strips in a row)
   detail::ComputePipeline disturb, publish;
   VkDescriptorPool stepPool = VK_NULL_HANDLE, disturbPool = VK_NULL_HANDLE, publishPool = VK_NULL_HANDLE;
   VkDescriptorSet stepSets[4]{};     // [i]: h = heights[i], h_prev = heights[i ^ 1] (one-step or blocked)
@@ -516,19 +536,22 @@ Status WaveSim::State::createPipelines() {
     // One pipeline serves every dispatch: the levels it computes are substepsPerDispatch (a
     // specialization constant), and each dispatch's step count and options are push constants.
     stepSpan = blockedBindings;
-    // A workgroup is one row of strips: one lavapipe subgroup (8 lanes) on a CPU device, where more
-    // strips per workgroup would only leave small grids with fewer workgroups than threads; two
-    // 32-wide waves elsewhere (unmeasured). The build without Mur's edge code when no edge is absorbing.
-    blockGroup = context->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 64;
-    WaveSpecialization strips = specialization;
-    strips.groupX = blockGroup;
-    strips.groupY = 1;
-    strips.blockLevels = int32_t(derived.substeps);
-    const std::span<const uint32_t> blockedShader =
-        anyEdge(WaveBoundary::absorbing) ? std::span<const uint32_t>(spirv::wave_step_blocked_comp)
-                                         : std::span<const uint32_t>(spirv::wave_step_blocked_no_absorbing_comp);
+    WaveSpecialization kernel = specialization;
+    std::span<const uint32_t> blockedShader = spirv::wave_step_tiled_comp;  // kWaveGroupSize-square workgroups
+    if (derived.blockedKernel == WaveBlockedKernel::registerStrips) {
+      // A workgroup is one row of strips: one lavapipe subgroup (8 lanes) on a CPU device, where more
+      // strips per workgroup would only leave small grids with fewer workgroups than threads; two
+      // 32-wide waves elsewhere (unmeasured). The build without Mur's edge code when no edge is absorbing.
+      blockGroup = context->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 64;
+      kernel.groupX = blockGroup;
+      kernel.groupY = 1;
+      kernel.blockLevels = int32_t(derived.substeps);
+      blockedShader = anyEdge(WaveBoundary::absorbing)
+                          ? std::span<const uint32_t>(spirv::wave_step_blocked_comp)
+                          : std::span<const uint32_t>(spirv::wave_step_blocked_no_absorbing_comp);
+    }
     if (Status s = build("WaveSim blocked step", blockedShader, blockedBindings, sizeof(gpu::WaveStepConstants),
-                         strips, blocked);
+                         kernel, blocked);
         !s)
       return s;
   } else {
@@ -822,8 +845,9 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
   if (derived.substeps > 1) {
     const ImageState write{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                            VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
-    const uint32_t groupsX = detail::divideRoundingUp(desc.width, blockGroup * gpu::kWaveBlockStrip);
-    const uint32_t groupsY = detail::divideRoundingUp(desc.height, gpu::kWaveBlockRows);
+    const bool strips = derived.blockedKernel == WaveBlockedKernel::registerStrips;
+    const uint32_t groupsX = detail::divideRoundingUp(desc.width, strips ? blockGroup * gpu::kWaveBlockStrip : gpu::kWaveBlockTile);
+    const uint32_t groupsY = detail::divideRoundingUp(desc.height, strips ? gpu::kWaveBlockRows : gpu::kWaveBlockTile);
     vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, blocked.pipeline);
     // The steps in as few dispatches as the substep limit allows, spread evenly (7 at a limit of 4:
     // 4 + 3), since each dispatch pays for its halo.

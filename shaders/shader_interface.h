@@ -71,12 +71,16 @@ GLINT_CONST uint kWaveBlockFlagCount = 1;       // count non-finite heights (blo
 GLINT_CONST uint kWaveBlockFlagFactors = 2;     // read the cell factor image
 GLINT_CONST uint kWaveBlockFlagPublish = 4;     // also write the published surface after the last substep
 GLINT_CONST uint kWaveBlockFlagFootprints = 8;  // add the queued footprints to h and h_prev first
-// Temporal blocking (wave_step_blocked.glsl): each invocation advances a strip of kWaveBlockStrip x
+// Temporal blocking, the CPU kernel (wave_step_blocked.glsl): each invocation advances a strip of kWaveBlockStrip x
 // kWaveBlockRows cells by up to kWaveMaxSubsteps steps in registers, loading kWaveMaxSubsteps + 1 more
 // columns on each side; a workgroup is one row of strips (its size a specialization constant).
 GLINT_CONST uint kWaveBlockStrip = 16;
 GLINT_CONST uint kWaveBlockRows = 64;
 GLINT_CONST uint kWaveMaxSubsteps = 4;
+// The GPU kernel (wave_step_tiled.comp): each kWaveGroupSize-square workgroup advances a kWaveBlockTile-
+// square tile in shared memory, loaded with a halo of up to kWaveMaxSubsteps + 1 cells.
+GLINT_CONST uint kWaveBlockTile = 32;
+GLINT_CONST uint kWaveBlockTileSide = kWaveBlockTile + 2 * (kWaveMaxSubsteps + 1);
 // The cell factor image holds, per cell, the sponge factor sigma (1 outside a band) or this value
 // (any negative) for an obstacle cell.
 GLINT_CONST float kWaveObstacleFactor = -1.0;

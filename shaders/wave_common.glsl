@@ -1,6 +1,6 @@
 // Private to glint's wave passes (not installed): the grid's specialization constants, the rule for a
 // neighbour beyond an edge (glint::WaveBoundary), which edges are absorbing, the finiteness test of the
-// non-finite guard and the footprints' displacement.
+// non-finite guard, the published surface's cleaning and the footprints' displacement.
 // The includer may define GLINT_WAVE_NO_ABSORBING (see kAbsXMin); it must include shader_interface.h first.
 #ifndef GLINT_WAVE_COMMON_GLSL
 #define GLINT_WAVE_COMMON_GLSL
@@ -34,6 +34,23 @@ void zeroBeyondFixedEdges(ivec2 p, inout float left, inout float right, inout fl
   if (kEdgeYMin == kWaveBoundaryFixed && p.y == 0) down = 0.0;
   if (kEdgeYMax == kWaveBoundaryFixed && p.y == kHeight - 1) up = 0.0;
 }
+
+const bool kPeriodicX = kEdgeXMin == kWaveBoundaryPeriodic;  // checkEdges: both edges or neither
+const bool kPeriodicY = kEdgeYMin == kWaveBoundaryPeriodic;
+
+// The blocked steps' form of the rule, for cell (gx, gy) whose neighbours come from a tile or strip of
+// loaded cells: beyond a non-periodic edge the neighbour is the cell itself, or 0 beyond a fixed edge,
+// as the one-step pass's clamped loads and zeroBeyondFixedEdges give it. (Along a periodic axis the
+// loaded cells hold the wrapped ones, so nothing changes.)
+void edgeRule(int gx, int gy, float hc, inout float left, inout float right, inout float down, inout float up) {
+  if (!kPeriodicX && gx == 0) left = kEdgeXMin == kWaveBoundaryFixed ? 0.0 : hc;
+  if (!kPeriodicX && gx == kWidth - 1) right = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
+  if (!kPeriodicY && gy == 0) down = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
+  if (!kPeriodicY && gy == kHeight - 1) up = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
+}
+
+// A height as the published surface takes it: non-finite values read as 0.
+float clean(float value) { return waveFinite(value) ? value : 0.0; }
 
 // Which edges are absorbing (Mur's rule). The step passes come in builds without Mur's edge code
 // (GLINT_WAVE_NO_ABSORBING, for descriptions without an absorbing edge): code behind a false

@@ -12,7 +12,6 @@ layout(binding = 0, r32f) uniform readonly image2D heightNow;
 layout(binding = 1, r32f) uniform readonly image2D heightPrev;
 layout(binding = 2, rgba16f) uniform writeonly image2D surface;
 
-float clean(float value) { return waveFinite(value) ? value : 0.0; }
 float heightAt(int x, int y) { return clean(imageLoad(heightNow, ivec2(x, y)).r); }
 
 void main() {

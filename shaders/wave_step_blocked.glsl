@@ -57,31 +57,16 @@ layout(constant_id = kWaveSpecBlockLevels) const int kLevels = kMax;
 const int kHalo = kMax + 1;
 const int kLoaded = kStrip + 2 * kHalo;
 
-const bool kPeriodicX = kEdgeXMin == kWaveBoundaryPeriodic;  // checkEdges: both edges or neither
-const bool kPeriodicY = kEdgeYMin == kWaveBoundaryPeriodic;
-
 // heights[s][k][c]: level s (0: h as loaded, s: after s substeps) of column c, at rows (newest - 2,
 // newest - 1, newest) for k = 0, 1, 2, where level s's newest row is s rows above the newest loaded one.
 float heights[kMax + 1][3][kLoaded];
 float loadedPrev[2][kLoaded];      // h_prev as loaded: rows r - 1, r (r: the newest loaded row)
 float factors[kMax + 2][kLoaded];  // factors[d]: the cell factors of row r - d
 
-float clean(float value) { return waveFinite(value) ? value : 0.0; }
-
 // The grid row or column that loaded index i (possibly beyond an edge) reads: wrapped along a periodic
 // axis, clamped otherwise (such cells are computed but never read by a cell inside the grid).
 int sourceIndex(int i, int size, bool periodic) {
   return periodic ? (i + 8 * kLoaded * size) % size : clamp(i, 0, size - 1);
-}
-
-// The neighbours of cell (gx, gy) beyond a non-periodic edge, as wave_step.glsl's clamped loads and
-// zeroBeyondFixedEdges give them: the cell itself, or 0 beyond a fixed edge. (The loaded columns and
-// rows beyond an edge evolve as copies of nothing, so they are never read.)
-void edgeRule(int gx, int gy, float hc, inout float left, inout float right, inout float down, inout float up) {
-  if (!kPeriodicX && gx == 0) left = kEdgeXMin == kWaveBoundaryFixed ? 0.0 : hc;
-  if (!kPeriodicX && gx == kWidth - 1) right = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
-  if (!kPeriodicY && gy == 0) down = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
-  if (!kPeriodicY && gy == kHeight - 1) up = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
 }
 
 // Mur's value for an absorbing edge cell from its inward neighbour's old (hIn) and new (inNew) heights,

@@ -2,7 +2,8 @@
 // shader computes every cell by the same operations in the same order, so the two paths must agree
 // bit for bit (tolerance 0) in h, h_prev, the published surface and the non-finite count, for every
 // boundary set-up, with obstacles, drops, a moving body and the blend image, over records whose step
-// counts are not multiples of the substep limit.
+// counts are not multiples of the substep limit. Both blocked kernels (WaveBlockedKernel): the register
+// strips lavapipe picks, and the shared-memory tiles GPUs pick, forced here.
 #include <glint/wave_sim.h>
 
 #include <glm/gtc/packing.hpp>
@@ -57,12 +58,17 @@ void writeBlend(const WaveSim& sim, uint32_t frame) {
   GLINT_REQUIRE_OK(test::device().writeImage(region, std::as_bytes(std::span(texels)), target.state));
 }
 
-void compare(const Setup& setup, uint32_t substeps) {
-  INFO("set-up: " << setup.name << ", substepsPerDispatch = " << substeps);
+const char* kernelName(WaveBlockedKernel kernel) {
+  return kernel == WaveBlockedKernel::sharedTiles ? "tiles" : "strips";
+}
+
+void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
+  INFO("set-up: " << setup.name << ", substepsPerDispatch = " << substeps << ", kernel: " << kernelName(kernel));
   WaveSimDesc desc;
   // Two workgroups of strips across (128 cells each, the second partial) and two strips down (64 rows
   // each, the second partial): every kind of border between blocked strips. 145 = 9 x 16 + 1: the
   // last column lies in the halo of the strip before it, so that strip computes that edge cell too.
+  // For the tiles (32 x 32): 5 x 3 tiles, the last ones 17 cells wide and 6 high.
   desc.width = 145;
   desc.height = 70;
   desc.courantSquared = 0.45f;
@@ -74,6 +80,7 @@ void compare(const Setup& setup, uint32_t substeps) {
   WaveSimDesc oneStep = desc;
   oneStep.substepsPerDispatch = 1;
   desc.substepsPerDispatch = substeps;
+  desc.blockedKernel = kernel;
   Result<WaveSim> a = WaveSim::create(test::context(), oneStep);
   GLINT_REQUIRE_OK(a);
   Result<WaveSim> b = WaveSim::create(test::context(), desc);
@@ -117,9 +124,9 @@ void compare(const Setup& setup, uint32_t substeps) {
   for (WaveSim* sim : sims) REQUIRE(sim->stepsRecorded() == total);
   const test::HeightField stateA = test::readState(*sims[0]);
   const test::HeightField stateB = test::readState(*sims[1]);
-  std::printf("wave blocked (%u) vs one step per dispatch, %-22s after %u steps: max |diff| %.3g (h), %.3g (h_prev); "
+  std::printf("wave blocked (%s, %u) vs one step per dispatch, %-22s after %u steps: max |diff| %.3g (h), %.3g (h_prev); "
               "max |h| %.3g; non-finite %u / %u\n",
-              substeps, setup.name, total, test::maxAbsDifference(stateA.current, stateB.current),
+              kernelName(kernel), substeps, setup.name, total, test::maxAbsDifference(stateA.current, stateB.current),
               test::maxAbsDifference(stateA.previous, stateB.previous), test::maxAbs(stateA.current),
               sims[0]->nonFiniteCellsWhenIdle(), sims[1]->nonFiniteCellsWhenIdle());
   REQUIRE(stateA.current.size() == stateB.current.size());
@@ -144,7 +151,8 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit, every boundary
       {"absorbing x, periodic y", {WaveBoundary::absorbing, WaveBoundary::absorbing, WaveBoundary::periodic, WaveBoundary::periodic}},
       {"periodic x, absorbing y", {WaveBoundary::periodic, WaveBoundary::periodic, WaveBoundary::absorbing, WaveBoundary::absorbing}},
   };
-  for (const Setup& setup : setups) compare(setup, 4);
+  for (WaveBlockedKernel kernel : {WaveBlockedKernel::registerStrips, WaveBlockedKernel::sharedTiles})
+    for (const Setup& setup : setups) compare(setup, 4, kernel);
 }
 
 TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles, drops, a body and blending", "[wave]") {
@@ -158,6 +166,8 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
   // Every set-up at the largest limit; the smaller limits (the pipeline's level count is a specialization
   // constant) with the set-up that has every kind of edge. Each blocked pipeline costs about 0.25 s to
   // create on lavapipe, and several times that to compile on a machine whose shader cache is cold.
-  for (const Setup& setup : setups) compare(setup, 4);
-  for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps);
+  // The tiles' pipeline does not depend on the limit (the step count is a push constant).
+  for (const Setup& setup : setups) compare(setup, 4, WaveBlockedKernel::registerStrips);
+  for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps, WaveBlockedKernel::registerStrips);
+  for (const Setup& setup : setups) compare(setup, 4, WaveBlockedKernel::sharedTiles);
 }

@@ -181,6 +181,34 @@ TEST_CASE("WaveSim rejects bad descriptions with messages that name the field an
   GLINT_REQUIRE_OK(WaveSim::create(test::context(), desc));
 }
 
+TEST_CASE("WaveSim's blocked kernel: a bad value is named, and the shared tiles need their shared memory", "[wave][errors]") {
+  test::GpuTest gpu;
+  WaveSimDesc desc;
+  desc.substepsPerDispatch = 2;
+  desc.blockedKernel = static_cast<WaveBlockedKernel>(3);
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.blockedKernel = 3", "sharedTiles (2)"});
+
+  // A Context whose device reports the Vulkan minimum of compute shared memory, 16384 bytes: the tiles
+  // need 21168. Only an explicit sharedTiles fails; automatic then takes the strips.
+  Result<Context> small = Context::create(test::device().contextDesc());
+  GLINT_REQUIRE_OK(small);
+  small->state().properties.limits.maxComputeSharedMemorySize = 16384;
+  desc.blockedKernel = WaveBlockedKernel::sharedTiles;
+  {
+    Result<WaveSim> sim = WaveSim::create(small.value(), desc);
+    REQUIRE_FALSE(sim.ok());
+    INFO(sim.message());
+    CHECK(sim.status().code() == ErrorCode::missingFeature);
+    for (const char* fragment : {"WaveSimDesc.blockedKernel = sharedTiles", "21168 bytes", "has 16384", "registerStrips"})
+      CHECK(sim.message().find(fragment) != std::string::npos);
+  }
+  desc.substepsPerDispatch = 1;  // no blocking: the kernel is not used, so nothing is missing
+  GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
+  desc.substepsPerDispatch = 2;
+  desc.blockedKernel = WaveBlockedKernel::automatic;
+  GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
+}
+
 TEST_CASE("WaveSim can raise its step rate to stay stable, when asked", "[wave][errors]") {
   test::GpuTest gpu;
   WaveSimDesc desc;

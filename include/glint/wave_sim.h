@@ -55,6 +55,23 @@
 
 namespace glint {
 
+// The blocked step's kernel (WaveSimDesc::substepsPerDispatch 2..4). Both give the one-step path's
+// results bit for bit; they differ in where the tile lives between substeps.
+enum class WaveBlockedKernel : uint32_t {
+  // registerStrips on a CPU device (VK_PHYSICAL_DEVICE_TYPE_CPU, such as lavapipe), sharedTiles
+  // elsewhere when the device has the shared memory for it, registerStrips otherwise.
+  automatic = 0,
+  // Each invocation advances a strip of 16 x 64 cells in registers, loading it once with a halo of 5
+  // cells on each side. Made for CPU devices: lavapipe runs it at 1.1-1.7 times the bare stencil.
+  // On a GPU its windows (about 330 vectors of 4 bytes an invocation) spill: compiled for RADV's
+  // NAVI21 (null device, no execution) it takes all 256 VGPRs and 1446 scratch accesses.
+  registerStrips = 1,
+  // Each 16 x 16 workgroup advances a 32 x 32 tile in shared memory (21168 bytes), loaded with a halo
+  // of up to 5 cells: the textbook GPU form, 17 VGPRs and no scratch for NAVI21. On lavapipe, where
+  // every shared-memory access is a loop over the lanes, it runs at 0.13-0.25 of the bare stencil.
+  sharedTiles = 2,
+};
+
 struct WaveSimDesc {
   // Grid size in cells, each from 2 to the device's maxImageDimension2D; any size, not only squares
   // or powers of two.
@@ -104,13 +121,12 @@ struct WaveSimDesc {
   // device, because the blocked step's pipeline is slow to create (225-245 ms on lavapipe, against
   // about 13 ms for all of the one-step path's), which an engine should choose to pay, and GPUs are
   // unmeasured. 1: one dispatch per step (two height images).
-  // 2..4: each invocation advances a strip of 16 x 64 cells that many steps in registers, loading it
-  // once with a halo of 5 cells on each side, and writes it to a second pair of height images (two more
-  // R32F images, 8 bytes per cell; the pair stateImages() names alternates). On lavapipe that is 1.1-1.6
-  // times the bare stencil's cells per second at 4 steps a dispatch from 512^2 up (1.5-2.2 at 128^2;
-  // glint-bench), about what the one-step path reaches (1.2-1.4); a dispatch costs the same for any
-  // step count up to this limit, so 4 pays best. The kernel is shaped for CPU devices; on a GPU its
-  // register windows (about 650 floats an invocation) would likely spill.
+  // 2..4: the blocked step (blockedKernel) advances the grid that many steps a dispatch and writes it to
+  // a second pair of height images (two more R32F images, 8 bytes per cell; the pair stateImages()
+  // names alternates). With the register strips on lavapipe that is 1.1-1.7 times the bare stencil's
+  // cells per second at 4 steps a dispatch from 512^2 up (1.5-2.2 at 128^2; glint-bench), about what
+  // the one-step path reaches (1.2-1.4); a strip dispatch costs the same for any step count up to this
+  // limit, so 4 pays best there. GPUs are unmeasured.
   // Every boundary mode, obstacles, damping and disturbances work either way, and the results are the
   // same bit for bit (tests/test_wave_blocking.cpp: tolerance 0): each cell is computed by the same
   // operations in the same order, and cells beyond an edge are supplied by the edge rule (periodic: the
@@ -118,6 +134,9 @@ struct WaveSimDesc {
   // length. Only the pipelines a description needs are compiled: one step pipeline with blocking;
   // without it, one with a sponge edge and two otherwise (with and without obstacles).
   uint32_t substepsPerDispatch = 0;
+  // Which blocked kernel runs when substepsPerDispatch is 2..4 (ignored otherwise). sharedTiles on a
+  // device without 21168 bytes of compute shared memory fails with ErrorCode::missingFeature.
+  WaveBlockedKernel blockedKernel = WaveBlockedKernel::automatic;
 };
 
 // The published surface: the same handles for the object's whole life. Its contents are defined once

@@ -1,0 +1,184 @@
+#version 460
+#extension GL_GOOGLE_include_directive : require
+#include "shader_interface.h"
+#include "wave_common.glsl"
+
+// Several Verlet steps in one dispatch (temporal blocking), in shared memory: the blocked step's
+// kernel for GPUs (WaveBlockedKernel::sharedTiles; wave_step_blocked.glsl is the one for CPU devices).
+// Each workgroup loads its kWaveBlockTile-square tile of h, h_prev and the cell factors plus a halo
+// around it into shared memory, advances pc.substeps steps there and writes the tile's final h and
+// h_prev to the OTHER pair of height images (the input pair is read by the neighbouring workgroups'
+// halos, so nothing may overwrite it in this dispatch).
+//
+// Each substep recomputes a ring one cell narrower than the one before, so after s substeps the cells
+// at least s from the loaded border hold exact values: a halo of `substeps` cells leaves the tile exact,
+// one more cell leaves its neighbours exact too, which publishing (the slopes) needs. Every cell is
+// computed by the operations of wave_step.glsl in the same order, so the results are the one-step
+// path's bit for bit (tests/test_wave_blocking.cpp): beyond a reflective, sponge, absorbing or fixed edge
+// no cell is loaded and edgeRule supplies the neighbour; along a periodic axis the halo holds the
+// wrapped cells, which evolve exactly as the cells they copy. An absorbing edge cell is written by its
+// inward neighbour (Mur), as in wave_step.glsl.
+//
+// Optional, by pc.flags: count non-finite heights of the tile as it loads (the first dispatch of a
+// record), land the queued footprints (drops, bodies) as it loads (as wave_disturb.glsl adds them),
+// read the cell factors (sponge, obstacles), and publish the surface (as wave_publish.comp).
+
+layout(binding = 0, r32f) uniform readonly image2D heightNow;
+layout(binding = 1, r32f) uniform readonly image2D heightPrev;
+layout(binding = 2, r32f) uniform readonly image2D cellFactors;
+layout(binding = 3, std430) buffer Guard { uint nonFiniteCells; } guard;
+layout(binding = 4, r32f) uniform writeonly image2D outNow;
+layout(binding = 5, r32f) uniform writeonly image2D outPrev;
+layout(binding = 6, rgba16f) uniform writeonly image2D surface;
+layout(binding = 7, std430) readonly buffer Footprints { WaveFootprintData footprints[]; };
+layout(push_constant) uniform Block { WaveStepConstants pushed; };
+WaveStepConstants pc;  // = pushed, read once at the top of main (shader_interface.h says why)
+
+const int kTile = int(kWaveBlockTile);
+const int kSide = int(kWaveBlockTileSide);
+// [plane][cell]: plane (s - 1) & 1 holds h during substep s and the other one h_prev, which the
+// substep overwrites with h_new cell by cell (each cell reads only its own h_prev).
+shared float heights[2][kSide * kSide];
+shared float factors[kSide * kSide];
+
+// The grid cell that loaded cell g (grid coordinates, possibly beyond an edge) stands for, or false
+// where g lies beyond a non-periodic edge (such cells are never read). g is at most kSide cells
+// outside, and the grid is at least 2 cells wide, so adding 8 * kSide * size makes the remainder's
+// operand positive.
+bool sourceCell(ivec2 g, out ivec2 source) {
+  source = g;
+  if (kPeriodicX) source.x = (g.x + 8 * kSide * kWidth) % kWidth;
+  else if (g.x < 0 || g.x >= kWidth) return false;
+  if (kPeriodicY) source.y = (g.y + 8 * kSide * kHeight) % kHeight;
+  else if (g.y < 0 || g.y >= kHeight) return false;
+  return true;
+}
+
+bool present(ivec2 g) {
+  return (kPeriodicX || (g.x >= 0 && g.x < kWidth)) && (kPeriodicY || (g.y >= 0 && g.y < kHeight));
+}
+
+// Mur's value for the absorbing edge cell `edge` from its inward neighbour's old (hIn) and new (inNew)
+// heights, as wave_step.glsl's writeMurCell computes it.
+void writeMurCell(int now, int next, int edge, float hIn, float inNew, float coefficient) {
+  const float hEdge = heights[now][edge];
+  float value = 0.0;
+  if (!(factors[edge] < 0.0)) {
+    value = hIn + coefficient * (inNew - hEdge);
+    if (!waveFinite(value)) value = 0.0;
+  }
+  heights[next][edge] = value;
+}
+
+void main() {
+  pc = pushed;
+  const bool publish = (pc.flags & kWaveBlockFlagPublish) != 0u;
+  const bool useFactors = (pc.flags & kWaveBlockFlagFactors) != 0u;
+  const bool count = (pc.flags & kWaveBlockFlagCount) != 0u;
+  const bool land = (pc.flags & kWaveBlockFlagFootprints) != 0u;
+  const int substeps = int(pc.substeps);
+  const int halo = substeps + (publish ? 1 : 0);
+  const int side = kTile + 2 * halo;
+  const ivec2 tileOrigin = ivec2(gl_WorkGroupID.xy) * kTile;
+  const ivec2 base = tileOrigin - halo;  // grid coordinates of loaded cell (0, 0)
+  const ivec2 lid = ivec2(gl_LocalInvocationID.xy);
+  const ivec2 groupSize = ivec2(gl_WorkGroupSize.xy);
+
+  for (int ly = lid.y; ly < side; ly += groupSize.y) {
+    for (int lx = lid.x; lx < side; lx += groupSize.x) {
+      ivec2 source;
+      if (!sourceCell(base + ivec2(lx, ly), source)) continue;
+      const int i = ly * side + lx;
+      float h = imageLoad(heightNow, source).r;
+      float hp = imageLoad(heightPrev, source).r;
+      const float factor = useFactors ? imageLoad(cellFactors, source).r : 1.0;
+      if (land && !(factor < 0.0)) {
+        const vec2 centre = vec2(source) + 0.5;
+        float delta = 0.0;
+        for (uint f = 0u; f < pc.footprintCount; ++f) delta += footprintValue(footprints[pc.firstFootprint + f], centre);
+        if (delta != 0.0) {
+          h += delta;
+          hp += delta;
+        }
+      }
+      // Each grid cell once: the tile's own cells, not the halo's copies.
+      if (count && !waveFinite(h) && lx >= halo && ly >= halo && lx < halo + kTile && ly < halo + kTile &&
+          insideGrid(base + ivec2(lx, ly)))
+        atomicAdd(guard.nonFiniteCells, 1u);
+      heights[0][i] = h;
+      heights[1][i] = hp;
+      factors[i] = factor;
+    }
+  }
+  barrier();
+
+  for (int s = 1; s <= substeps; ++s) {
+    const int now = (s - 1) & 1;
+    const int next = now ^ 1;
+    for (int ly = s + lid.y; ly < side - s; ly += groupSize.y) {
+      for (int lx = s + lid.x; lx < side - s; lx += groupSize.x) {
+        const ivec2 g = base + ivec2(lx, ly);
+        if (!present(g)) continue;
+        const bool murCell = (kAbsXMin && g.x == 0) || (kAbsXMax && g.x == kWidth - 1) || (kAbsYMin && g.y == 0) ||
+                             (kAbsYMax && g.y == kHeight - 1);
+        if (murCell) continue;  // written by its inward neighbour below
+        const int i = ly * side + lx;
+        const float hc = heights[now][i];
+        const float factor = factors[i];
+        float hn = 0.0;
+        if (!(factor < 0.0)) {  // not an obstacle
+          const float hp = heights[next][i];
+          float left = heights[now][i - 1];
+          float right = heights[now][i + 1];
+          float down = heights[now][i - side];
+          float up = heights[now][i + side];
+          edgeRule(g.x, g.y, hc, left, right, down, up);
+          const float sum = ((left + right) + down) + up;
+          const float laplacian = sum - 4.0 * hc;
+          float v = (hc - hp) + pc.courantSquared * laplacian;
+          v *= pc.dampingPerStep;
+          if (useFactors) v *= factor;
+          hn = hc + v;
+          if (!waveFinite(hn)) hn = 0.0;
+        }
+        heights[next][i] = hn;
+        if (kAbsXMin && g.x == 1) writeMurCell(now, next, i - 1, hc, hn, pc.murCoefficient);
+        if (kAbsXMax && g.x == kWidth - 2) writeMurCell(now, next, i + 1, hc, hn, pc.murCoefficient);
+        if (kAbsYMin && g.y == 1) writeMurCell(now, next, i - side, hc, hn, pc.murCoefficient);
+        if (kAbsYMax && g.y == kHeight - 2) writeMurCell(now, next, i + side, hc, hn, pc.murCoefficient);
+        if (kAbsXMin && kAbsYMin && g.x == 1 && g.y == 1)
+          writeMurCell(now, next, i - side - 1, hc, hn, pc.murDiagonalCoefficient);
+        if (kAbsXMax && kAbsYMin && g.x == kWidth - 2 && g.y == 1)
+          writeMurCell(now, next, i - side + 1, hc, hn, pc.murDiagonalCoefficient);
+        if (kAbsXMin && kAbsYMax && g.x == 1 && g.y == kHeight - 2)
+          writeMurCell(now, next, i + side - 1, hc, hn, pc.murDiagonalCoefficient);
+        if (kAbsXMax && kAbsYMax && g.x == kWidth - 2 && g.y == kHeight - 2)
+          writeMurCell(now, next, i + side + 1, hc, hn, pc.murDiagonalCoefficient);
+      }
+    }
+    barrier();
+  }
+
+  const int last = substeps & 1;  // the plane holding the final h
+  for (int ly = halo + lid.y; ly < halo + kTile; ly += groupSize.y) {
+    for (int lx = halo + lid.x; lx < halo + kTile; lx += groupSize.x) {
+      const ivec2 g = base + ivec2(lx, ly);
+      if (!insideGrid(g)) continue;
+      const int i = ly * side + lx;
+      const float h = heights[last][i];
+      const float hp = heights[last ^ 1][i];
+      imageStore(outNow, g, vec4(h));
+      imageStore(outPrev, g, vec4(hp));
+      if (publish) {
+        // As wave_publish.comp: neighbours beyond an edge as the step sees them.
+        const float hc = clean(h);
+        float left = clean(heights[last][i - 1]);
+        float right = clean(heights[last][i + 1]);
+        float down = clean(heights[last][i - side]);
+        float up = clean(heights[last][i + side]);
+        edgeRule(g.x, g.y, hc, left, right, down, up);
+        imageStore(surface, g, vec4(hc, (right - left) * 0.5, (up - down) * 0.5, hc - clean(hp)));
+      }
+    }
+  }
+}
