@@ -364,9 +364,11 @@ struct StartupFigures {
 
 // plain and full run one step per dispatch (substepsPerDispatch = 1); `blocked` is the full set-up
 // with temporal blocking (substepsPerDispatch as given, 0: WaveSim's automatic choice).
-glint::WaveSimDesc benchWaveDesc(uint32_t size, bool full, uint32_t substeps = 1) {
+glint::WaveSimDesc benchWaveDesc(uint32_t size, bool full, uint32_t substeps = 1,
+                                 glint::WaveBlockedKernel kernel = glint::WaveBlockedKernel::automatic) {
   glint::WaveSimDesc desc;
   desc.substepsPerDispatch = substeps;
+  desc.blockedKernel = kernel;
   desc.width = desc.height = size;
   desc.courantSquared = 0.25f;
   desc.dampingPerSecond = 0.25f;
@@ -413,6 +415,9 @@ int main(int argc, char** argv) {
   const bool quick = options.quick, waveOnly = options.waveOnly;
   uint32_t runs = options.runs, frames = options.frames;
   const uint32_t substeps = options.substeps;
+  const glint::WaveBlockedKernel blockedKernel = options.blockedKernel == "strips" ? glint::WaveBlockedKernel::registerStrips
+                                                 : options.blockedKernel == "tiles" ? glint::WaveBlockedKernel::sharedTiles
+                                                                                    : glint::WaveBlockedKernel::automatic;
   const bool timeWater = only == "all";
   if (runs == 0) runs = quick ? 3 : 7;
   if (frames == 0) frames = quick ? 8 : 60;
@@ -464,7 +469,7 @@ int main(int argc, char** argv) {
         const uint32_t pipelinesBefore = threadPipelines;
         const int64_t nanosecondsBefore = threadPipelineNanoseconds;
         const Clock::time_point t = Clock::now();
-        simSlot.emplace(take(glint::WaveSim::create(context, benchWaveDesc(128, false, substeps)), "WaveSim::create"));
+        simSlot.emplace(take(glint::WaveSim::create(context, benchWaveDesc(128, false, substeps, blockedKernel)), "WaveSim::create"));
         startup.waveSimMs = secondsSince(t) * 1e3;
         startup.waveSimBytes = liveBytes - before;
         startup.wavePipelines = threadPipelines - pipelinesBefore;
@@ -547,6 +552,8 @@ int main(int argc, char** argv) {
                    runs, quick ? "true" : "false");
       std::fprintf(file, "  \"mesa_shader_cache_disable\": %s,\n  \"glibc_tunables\": %s,\n", jsonString(shaderCacheDisable).c_str(),
                    jsonString(glibcTunables).c_str());
+      std::fprintf(file, "  \"substeps_per_dispatch\": %u,\n  \"blocked_kernel\": %s,\n", substeps,
+                   jsonString(options.blockedKernel).c_str());
       return file;
     };
     auto closeJsonWithStartup = [&](std::FILE* file) {
@@ -584,7 +591,7 @@ int main(int argc, char** argv) {
       glint::WaveSim plain = take(glint::WaveSim::create(context, benchWaveDesc(size, false)), "WaveSim::create");
       row.waveBytes = liveBytes - before;
       glint::WaveSim full = take(glint::WaveSim::create(context, benchWaveDesc(size, true)), "WaveSim::create");
-      glint::WaveSim blocked = take(glint::WaveSim::create(context, benchWaveDesc(size, true, substeps)), "WaveSim::create");
+      glint::WaveSim blocked = take(glint::WaveSim::create(context, benchWaveDesc(size, true, substeps, blockedKernel)), "WaveSim::create");
       take(plain.setState(pattern), "setState");
       take(full.setState(pattern), "setState");
       take(blocked.setState(pattern), "setState");
@@ -812,8 +819,9 @@ int main(int argc, char** argv) {
     // The table.
     std::printf("\nWaveSim step, GPU timestamps, median of %u runs (plain: reflective edges + damping; full: sponge edges, "
                 "obstacles, damping; bare: examples/bench/bench_bare_step.comp; CPU: glint::reference::WaveReference):\n", runs);
-    std::printf("  (plain and full: one step per dispatch; blocked: full with substepsPerDispatch = %u, 0 = automatic)\n",
-                substeps);
+    std::printf("  (plain and full: one step per dispatch; blocked: full with substepsPerDispatch = %u, 0 = automatic, "
+                "blockedKernel %s)\n",
+                substeps, options.blockedKernel.c_str());
     std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "grid", "steps", "bare", "WaveSim",
                 "full", "blocked", "CPU", "Wave/bare", "full/bare", "blk/bare", "ms/step", "growth", "ns/cell", "B/cell");
     std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "", "", "Mcell/s", "Mcell/s",

@@ -16,6 +16,7 @@ struct BenchOptions {
   bool coldShaderCache = false;  // MESA_SHADER_CACHE_DISABLE=true before the device is created
   uint32_t runs = 0, frames = 0;  // 0: the default for the mode
   uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column and the pond's
+  std::string blockedKernel = "automatic";  // WaveSimDesc::blockedKernel of the blocked column and start-up
   uint32_t startupThreads = 1;    // 2: the start-up objects are created on two threads at once
   std::string only = "all";
 };
@@ -31,6 +32,10 @@ inline ParseOutcome parseBenchArguments(const std::vector<std::string>& argument
   app.add_flag("--wave-only", o.waveOnly, "time only WaveSim (start-up, steps, the pond frame)");
   app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column and of the pond's simulation in the pond frame and seed figures (default 0: automatic)")
       ->check(CLI::Range(0u, 4u));
+  app.add_option("--blocked-kernel", o.blockedKernel,
+                 "WaveSimDesc.blockedKernel of the blocked column and of the start-up WaveSim: automatic (the default), "
+                 "strips or tiles (the pond keeps automatic)")
+      ->check(CLI::IsMember({"automatic", "strips", "tiles"}));
   app.add_flag("--cold-shader-cache", o.coldShaderCache,
                "set MESA_SHADER_CACHE_DISABLE=true before creating the device, so that first use pays the driver's "
                "shader compile as on a fresh machine (Mesa drivers such as lavapipe)");

@@ -229,6 +229,10 @@ if(TARGET glint-bench)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output/bench)
   set_tests_properties(bench.quick_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
   # --only startup --cold-shader-cache: the start-up figures with Mesa's shader cache off, written as JSON.
+  add_test(NAME bench.refuses_blocked_kernel
+    COMMAND ${CMAKE_COMMAND} "-DEXPECT=--blocked-kernel: foo not in" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake
+            -- $<TARGET_FILE:glint-bench> --blocked-kernel foo)
+  set_tests_properties(bench.refuses_blocked_kernel PROPERTIES LABELS bench)
   add_test(NAME bench.startup_cold_json
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:glint-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/output/bench/startup.json
             -DMODE=startup_cold -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)

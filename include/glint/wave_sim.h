@@ -56,19 +56,22 @@
 namespace glint {
 
 // The blocked step's kernel (WaveSimDesc::substepsPerDispatch 2..4). Both give the one-step path's
-// results bit for bit; they differ in where the tile lives between substeps.
+// results bit for bit; they differ in where the cells live between substeps. Figures: README,
+// Performance (lavapipe timed with glint-bench; RADV's NAVI21 compiled through Mesa's null device,
+// RADV_FORCE_FAMILY, which runs nothing).
 enum class WaveBlockedKernel : uint32_t {
-  // registerStrips on a CPU device (VK_PHYSICAL_DEVICE_TYPE_CPU, such as lavapipe), sharedTiles
-  // elsewhere when the device has the shared memory for it, registerStrips otherwise.
+  // registerStrips on a CPU device (VK_PHYSICAL_DEVICE_TYPE_CPU, such as lavapipe); sharedTiles on any
+  // other device that has the 21168 bytes of compute shared memory the tiles take, else registerStrips.
   automatic = 0,
   // Each invocation advances a strip of 16 x 64 cells in registers, loading it once with a halo of 5
-  // cells on each side. Made for CPU devices: lavapipe runs it at 1.1-1.7 times the bare stencil.
-  // On a GPU its windows (about 330 vectors of 4 bytes an invocation) spill: compiled for RADV's
-  // NAVI21 (null device, no execution) it takes all 256 VGPRs and 1446 scratch accesses.
+  // cells on each side. Made for CPU devices: on lavapipe it runs at 1.1-1.7 times the bare stencil at
+  // 4 steps a dispatch, and its pipeline takes 185-245 ms to create. On a GPU its windows (several
+  // hundred floats an invocation) spill: for NAVI21 it takes all 256 VGPRs and 1446 scratch accesses.
   registerStrips = 1,
   // Each 16 x 16 workgroup advances a 32 x 32 tile in shared memory (21168 bytes), loaded with a halo
-  // of up to 5 cells: the textbook GPU form, 17 VGPRs and no scratch for NAVI21. On lavapipe, where
-  // every shared-memory access is a loop over the lanes, it runs at 0.13-0.25 of the bare stencil.
+  // of up to 5 cells: the usual GPU form, 17 VGPRs and no scratch for NAVI21 (as the one-step pass),
+  // and quick to create. On lavapipe, where each shared-memory access is a loop over the lanes, it
+  // runs at 0.15-0.23 of the bare stencil. GPU speed is unmeasured.
   sharedTiles = 2,
 };
 
@@ -118,12 +121,12 @@ struct WaveSimDesc {
   uint32_t framesInFlight = 2;
 
   // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): currently 1 on every
-  // device, because the blocked step's pipeline is slow to create (225-245 ms on lavapipe, against
-  // about 13 ms for all of the one-step path's), which an engine should choose to pay, and GPUs are
-  // unmeasured. 1: one dispatch per step (two height images).
+  // device: on lavapipe the register strips are slow to create (185-245 ms, against about 13 ms for all
+  // of the one-step path's pipelines), which an engine should choose to pay, and the tiles are slow to
+  // run; GPUs are unmeasured. 1: one dispatch per step (two height images).
   // 2..4: the blocked step (blockedKernel) advances the grid that many steps a dispatch and writes it to
   // a second pair of height images (two more R32F images, 8 bytes per cell; the pair stateImages()
-  // names alternates). With the register strips on lavapipe that is 1.1-1.7 times the bare stencil's
+  // names alternates). With the register strips on lavapipe that is about 1.1-1.7 times the bare stencil's
   // cells per second at 4 steps a dispatch from 512^2 up (1.5-2.2 at 128^2; glint-bench), about what
   // the one-step path reaches (1.2-1.4); a strip dispatch costs the same for any step count up to this
   // limit, so 4 pays best there. GPUs are unmeasured.
