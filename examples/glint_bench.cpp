@@ -415,9 +415,10 @@ int main(int argc, char** argv) {
   const bool quick = options.quick, waveOnly = options.waveOnly;
   uint32_t runs = options.runs, frames = options.frames;
   const uint32_t substeps = options.substeps;
-  const glint::WaveBlockedKernel blockedKernel = options.blockedKernel == "strips" ? glint::WaveBlockedKernel::registerStrips
-                                                 : options.blockedKernel == "tiles" ? glint::WaveBlockedKernel::sharedTiles
-                                                                                    : glint::WaveBlockedKernel::automatic;
+  using Kernel = glint::WaveBlockedKernel;
+  const Kernel blockedKernel = options.blockedKernel == "strips"  ? Kernel::registerStrips
+                               : options.blockedKernel == "tiles" ? Kernel::sharedTiles
+                                                                  : Kernel::automatic;
   const bool timeWater = only == "all";
   if (runs == 0) runs = quick ? 3 : 7;
   if (frames == 0) frames = quick ? 8 : 60;
@@ -469,7 +470,8 @@ int main(int argc, char** argv) {
         const uint32_t pipelinesBefore = threadPipelines;
         const int64_t nanosecondsBefore = threadPipelineNanoseconds;
         const Clock::time_point t = Clock::now();
-        simSlot.emplace(take(glint::WaveSim::create(context, benchWaveDesc(128, false, substeps, blockedKernel)), "WaveSim::create"));
+        simSlot.emplace(
+            take(glint::WaveSim::create(context, benchWaveDesc(128, false, substeps, blockedKernel)), "WaveSim::create"));
         startup.waveSimMs = secondsSince(t) * 1e3;
         startup.waveSimBytes = liveBytes - before;
         startup.wavePipelines = threadPipelines - pipelinesBefore;
@@ -591,7 +593,8 @@ int main(int argc, char** argv) {
       glint::WaveSim plain = take(glint::WaveSim::create(context, benchWaveDesc(size, false)), "WaveSim::create");
       row.waveBytes = liveBytes - before;
       glint::WaveSim full = take(glint::WaveSim::create(context, benchWaveDesc(size, true)), "WaveSim::create");
-      glint::WaveSim blocked = take(glint::WaveSim::create(context, benchWaveDesc(size, true, substeps, blockedKernel)), "WaveSim::create");
+      glint::WaveSim blocked =
+          take(glint::WaveSim::create(context, benchWaveDesc(size, true, substeps, blockedKernel)), "WaveSim::create");
       take(plain.setState(pattern), "setState");
       take(full.setState(pattern), "setState");
       take(blocked.setState(pattern), "setState");

@@ -533,8 +533,8 @@ Status WaveSim::State::createPipelines() {
   const bool blocking = derived.substeps > 1;
   std::span<const VkDescriptorSetLayoutBinding> stepSpan = stepBindings;
   if (blocking) {
-    // One pipeline serves every dispatch: the levels it computes are substepsPerDispatch (a
-    // specialization constant), and each dispatch's step count and options are push constants.
+    // One pipeline serves every dispatch: each dispatch's step count and options are push constants
+    // (the strips also compute substepsPerDispatch levels whatever the count, a specialization constant).
     stepSpan = blockedBindings;
     WaveSpecialization kernel = specialization;
     std::span<const uint32_t> blockedShader = spirv::wave_step_tiled_comp;  // kWaveGroupSize-square workgroups
@@ -749,7 +749,7 @@ bool WaveSim::State::upload(VkCommandBuffer cmd, uint32_t slot) {
 
 // Lands drops, moved bodies, the blend image and new obstacles, and bakes the cell factors when they
 // are out of date. With mayDefer (a blocked step follows in this record), footprints alone are left to
-// that step, which adds them as it loads its strips: one dispatch fewer.
+// that step, which adds them as it loads its strips or tiles: one dispatch fewer.
 WaveSim::State::Landing WaveSim::State::disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateReplaced,
                                                      bool mayDefer) {
   const detail::VulkanFunctions& vk = context->vk;
@@ -846,8 +846,10 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
     const ImageState write{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                            VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
     const bool strips = derived.blockedKernel == WaveBlockedKernel::registerStrips;
-    const uint32_t groupsX = detail::divideRoundingUp(desc.width, strips ? blockGroup * gpu::kWaveBlockStrip : gpu::kWaveBlockTile);
-    const uint32_t groupsY = detail::divideRoundingUp(desc.height, strips ? gpu::kWaveBlockRows : gpu::kWaveBlockTile);
+    const uint32_t cellsX = strips ? blockGroup * gpu::kWaveBlockStrip : gpu::kWaveBlockTile;  // per workgroup
+    const uint32_t cellsY = strips ? gpu::kWaveBlockRows : gpu::kWaveBlockTile;
+    const uint32_t groupsX = detail::divideRoundingUp(desc.width, cellsX);
+    const uint32_t groupsY = detail::divideRoundingUp(desc.height, cellsY);
     vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, blocked.pipeline);
     // The steps in as few dispatches as the substep limit allows, spread evenly (7 at a limit of 4:
     // 4 + 3), since each dispatch pays for its halo.

@@ -35,8 +35,8 @@ GLINT_CONST uint kWaveBoundaryFixed = 1;
 GLINT_CONST uint kWaveBoundaryPeriodic = 2;
 GLINT_CONST uint kWaveBoundaryAbsorbing = 3;
 GLINT_CONST uint kWaveBoundarySponge = 4;
-// Workgroup edge of every wave pass but the blocked step (a specialization constant, so this is only the
-// default; the blocked step's workgroup is one row of strips, see kWaveBlockStrip).
+// Workgroup edge of every wave pass but the register-strip blocked step (a specialization constant, so
+// this is only the default; that step's workgroup is one row of strips, see kWaveBlockStrip).
 GLINT_CONST uint kWaveGroupSize = 16;
 // Cells each invocation of the one-step pass (wave_step.comp) and of the publish pass handles, a column
 // of them: a workgroup of kWaveGroupSize x kWaveGroupSize invocations covers kWaveGroupSize x
@@ -62,12 +62,12 @@ struct WaveStepConstants {
   float murCoefficient;          // (C - 1) / (C + 1), C = sqrt(k)
   float murDiagonalCoefficient;  // the same with C / sqrt(2), for corners between two absorbing edges
   uint flags;                    // kWaveBlockFlag* bits (the one-step pass reads kWaveBlockFlagCount only)
-  // The blocked step (wave_step_blocked.comp) only:
-  uint substeps;                 // steps this dispatch advances, 1..the pipeline's kWaveSpecBlockLevels
-  uint firstFootprint;           // footprints landed as the strip loads (kWaveBlockFlagFootprints)
+  // The blocked steps (wave_step_blocked*.comp, wave_step_tiled.comp) only:
+  uint substeps;                 // steps this dispatch advances, 1..substepsPerDispatch (the strips' kWaveSpecBlockLevels)
+  uint firstFootprint;           // footprints landed as the strip or tile loads (kWaveBlockFlagFootprints)
   uint footprintCount;
 };
-GLINT_CONST uint kWaveBlockFlagCount = 1;       // count non-finite heights (blocked: as the strip loads)
+GLINT_CONST uint kWaveBlockFlagCount = 1;       // count non-finite heights (blocked: as the strip or tile loads)
 GLINT_CONST uint kWaveBlockFlagFactors = 2;     // read the cell factor image
 GLINT_CONST uint kWaveBlockFlagPublish = 4;     // also write the published surface after the last substep
 GLINT_CONST uint kWaveBlockFlagFootprints = 8;  // add the queued footprints to h and h_prev first

@@ -64,6 +64,23 @@ const bool kAbsYMin = kEdgeYMin == kWaveBoundaryAbsorbing;
 const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
 #endif
 
+// Mur's new height for an absorbing edge cell (old height hEdge, cell factor edgeFactor) from its inward
+// neighbour's old (hIn) and new (inNew) heights: 0 for an obstacle or a non-finite result.
+float murValue(float hIn, float inNew, float hEdge, float edgeFactor, float coefficient) {
+  float value = 0.0;
+  if (!(edgeFactor < 0.0)) {
+    value = hIn + coefficient * (inNew - hEdge);
+    if (!waveFinite(value)) value = 0.0;
+  }
+  return value;
+}
+
+// Whether grid cell p lies on an absorbing edge: such a cell is written by its inward neighbour.
+bool isMurCell(ivec2 p) {
+  return (kAbsXMin && p.x == 0) || (kAbsXMax && p.x == kWidth - 1) || (kAbsYMin && p.y == 0) ||
+         (kAbsYMax && p.y == kHeight - 1);
+}
+
 // A queued footprint's displacement (a drop, or a body's old or new pose) at a cell centre, as
 // glint::reference::WaveFootprint gives it: the disturbance pass and the blocked step land them alike.
 float footprintValue(WaveFootprintData f, vec2 centre) {

@@ -61,12 +61,7 @@ float updateCell(ivec2 p, float hc, float down, float up) {
 void writeMurCell(ivec2 edge, float hIn, float inNew, float coefficient) {
   float hEdge = imageLoad(heightNow, edge).r;
   noteHeight(hEdge);
-  float value = 0.0;
-  if (!(cellFactor(edge) < 0.0)) {
-    value = hIn + coefficient * (inNew - hEdge);
-    if (!waveFinite(value)) value = 0.0;
-  }
-  imageStore(heightPrev, edge, vec4(value));
+  imageStore(heightPrev, edge, vec4(murValue(hIn, inNew, hEdge, cellFactor(edge), coefficient)));
 }
 
 // The absorbing edge cells whose inward neighbour p is: Mur's rule needs p's old and new heights.
@@ -99,9 +94,7 @@ void main() {
   for (int k = 0; k < int(kWaveStepRows); ++k) {
     const ivec2 p = ivec2(x, y0 + k);
     if (p.y >= kHeight) break;
-    const bool murCell = (kAbsXMin && p.x == 0) || (kAbsXMax && p.x == kWidth - 1) || (kAbsYMin && p.y == 0) ||
-                         (kAbsYMax && p.y == kHeight - 1);
-    if (murCell) continue;  // written by its inward neighbour below
+    if (isMurCell(p)) continue;  // written by its inward neighbour below
     const float hc = column[k + 1];
     const float hn = updateCell(p, hc, column[k], column[k + 2]);
     imageStore(heightPrev, p, vec4(hn));

@@ -69,17 +69,6 @@ int sourceIndex(int i, int size, bool periodic) {
   return periodic ? (i + 8 * kLoaded * size) % size : clamp(i, 0, size - 1);
 }
 
-// Mur's value for an absorbing edge cell from its inward neighbour's old (hIn) and new (inNew) heights,
-// as wave_step.glsl's writeMurCell computes it.
-float murValue(float hIn, float inNew, float hEdge, float edgeFactor, float coefficient) {
-  float value = 0.0;
-  if (!(edgeFactor < 0.0)) {
-    value = hIn + coefficient * (inNew - hEdge);
-    if (!waveFinite(value)) value = 0.0;
-  }
-  return value;
-}
-
 // Mur's value for column c of an absorbing edge row at level s, from the inward row: its old heights
 // heights[s - 1][inSlot] and new heights heights[s][2], the edge row's old heights heights[s - 1][edgeSlot]
 // and the edge cell's factor. A corner between two absorbing edges takes its diagonal neighbour. The

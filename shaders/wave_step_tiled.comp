@@ -12,7 +12,8 @@
 //
 // Each substep recomputes a ring one cell narrower than the one before, so after s substeps the cells
 // at least s from the loaded border hold exact values: a halo of `substeps` cells leaves the tile exact,
-// one more cell leaves its neighbours exact too, which publishing (the slopes) needs. Every cell is
+// one more cell leaves its neighbours exact too, which publishing (the slopes) needs, and so does an
+// absorbing last column or row that starts a tile (its Mur value needs the neighbour before it). Every cell is
 // computed by the operations of wave_step.glsl in the same order, so the results are the one-step
 // path's bit for bit (tests/test_wave_blocking.cpp): beyond a reflective, sponge, absorbing or fixed edge
 // no cell is loaded and edgeRule supplies the neighbour; along a periodic axis the halo holds the
@@ -58,16 +59,10 @@ bool present(ivec2 g) {
   return (kPeriodicX || (g.x >= 0 && g.x < kWidth)) && (kPeriodicY || (g.y >= 0 && g.y < kHeight));
 }
 
-// Mur's value for the absorbing edge cell `edge` from its inward neighbour's old (hIn) and new (inNew)
-// heights, as wave_step.glsl's writeMurCell computes it.
+// The absorbing edge cell at loaded index `edge`, from its inward neighbour (as wave_step.glsl's
+// writeMurCell).
 void writeMurCell(int now, int next, int edge, float hIn, float inNew, float coefficient) {
-  const float hEdge = heights[now][edge];
-  float value = 0.0;
-  if (!(factors[edge] < 0.0)) {
-    value = hIn + coefficient * (inNew - hEdge);
-    if (!waveFinite(value)) value = 0.0;
-  }
-  heights[next][edge] = value;
+  heights[next][edge] = murValue(hIn, inNew, heights[now][edge], factors[edge], coefficient);
 }
 
 void main() {
@@ -77,7 +72,10 @@ void main() {
   const bool count = (pc.flags & kWaveBlockFlagCount) != 0u;
   const bool land = (pc.flags & kWaveBlockFlagFootprints) != 0u;
   const int substeps = int(pc.substeps);
-  const int halo = substeps + (publish ? 1 : 0);
+  // One more cell for the slopes when publishing, and whenever the last column or row is absorbing: when
+  // such an edge cell is a tile's first column or row, Mur's rule needs its inward neighbour, in the
+  // halo, at the final level too.
+  const int halo = substeps + (publish || kAbsXMax || kAbsYMax ? 1 : 0);
   const int side = kTile + 2 * halo;
   const ivec2 tileOrigin = ivec2(gl_WorkGroupID.xy) * kTile;
   const ivec2 base = tileOrigin - halo;  // grid coordinates of loaded cell (0, 0)
@@ -119,9 +117,7 @@ void main() {
       for (int lx = s + lid.x; lx < side - s; lx += groupSize.x) {
         const ivec2 g = base + ivec2(lx, ly);
         if (!present(g)) continue;
-        const bool murCell = (kAbsXMin && g.x == 0) || (kAbsXMax && g.x == kWidth - 1) || (kAbsYMin && g.y == 0) ||
-                             (kAbsYMax && g.y == kHeight - 1);
-        if (murCell) continue;  // written by its inward neighbour below
+        if (isMurCell(g)) continue;  // written by its inward neighbour below
         const int i = ly * side + lx;
         const float hc = heights[now][i];
         const float factor = factors[i];

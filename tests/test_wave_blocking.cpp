@@ -66,11 +66,13 @@ void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
   INFO("set-up: " << setup.name << ", substepsPerDispatch = " << substeps << ", kernel: " << kernelName(kernel));
   WaveSimDesc desc;
   // Two workgroups of strips across (128 cells each, the second partial) and two strips down (64 rows
-  // each, the second partial): every kind of border between blocked strips. 145 = 9 x 16 + 1: the
-  // last column lies in the halo of the strip before it, so that strip computes that edge cell too.
-  // For the tiles (32 x 32): 5 x 3 tiles, the last ones 17 cells wide and 6 high.
-  desc.width = 145;
-  desc.height = 70;
+  // each, the second one row): every kind of border between blocked strips. 161 = 10 x 16 + 1 and
+  // 65 = 64 + 1: the last column lies in the halo of the strip before it, and the last row in the
+  // halo of the strips above, so those strips compute the edge cells too. The same holds for the
+  // tiles (32 x 32; 161 = 5 x 32 + 1, 65 = 2 x 32 + 1), whose Mur edge cells are then written one
+  // cell outside a substep's ring.
+  desc.width = 161;
+  desc.height = 65;
   desc.courantSquared = 0.45f;
   desc.dampingPerSecond = 0.06f;
   desc.edges = setup.edges;
@@ -103,7 +105,7 @@ void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
         if (frame == 1 || frame == 7) {
           GLINT_REQUIRE_OK(sim->addDrop({31.5f, 18.2f, 5.0f, -0.3f}));   // across strips
           GLINT_REQUIRE_OK(sim->addDrop({127.6f, 64.3f, 4.0f, 0.25f}));  // across workgroups and rows of strips
-          GLINT_REQUIRE_OK(sim->addDrop({0.5f, 69.0f, 3.0f, 0.2f}));     // at a corner
+          GLINT_REQUIRE_OK(sim->addDrop({0.5f, 64.0f, 3.0f, 0.2f}));     // at a corner
         }
         const float angle = 0.5f * float(frame);
         GLINT_REQUIRE_OK(sim->setBody(0, {75.0f + 55.0f * std::cos(angle), 35.0f + 30.0f * std::sin(angle), angle, 5.0f,
@@ -163,11 +165,13 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
       {"no blend, reflective", WaveEdges::all(WaveBoundary::reflective), true, false},
       {"everything, mixed", {WaveBoundary::sponge, WaveBoundary::absorbing, WaveBoundary::reflective, WaveBoundary::fixed}, true, true},
   };
-  // Every set-up at the largest limit; the smaller limits (the pipeline's level count is a specialization
-  // constant) with the set-up that has every kind of edge. Each blocked pipeline costs about 0.25 s to
-  // create on lavapipe, and several times that to compile on a machine whose shader cache is cold.
-  // The tiles' pipeline does not depend on the limit (the step count is a push constant).
-  for (const Setup& setup : setups) compare(setup, 4, WaveBlockedKernel::registerStrips);
-  for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps, WaveBlockedKernel::registerStrips);
-  for (const Setup& setup : setups) compare(setup, 4, WaveBlockedKernel::sharedTiles);
+  // Every set-up at the largest limit; the smaller limits (for the strips, the pipeline's level count is a
+  // specialization constant; for the tiles, they bring dispatches of 1 and 2 steps that do not publish)
+  // with the set-up that has every kind of edge. Each strip pipeline costs about 0.25 s to create on
+  // lavapipe, and several times that to compile on a machine whose shader cache is cold; a tile
+  // pipeline about 15 ms.
+  for (WaveBlockedKernel kernel : {WaveBlockedKernel::registerStrips, WaveBlockedKernel::sharedTiles}) {
+    for (const Setup& setup : setups) compare(setup, 4, kernel);
+    for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps, kernel);
+  }
 }

@@ -207,6 +207,9 @@ TEST_CASE("WaveSim's blocked kernel: a bad value is named, and the shared tiles 
   desc.substepsPerDispatch = 2;
   desc.blockedKernel = WaveBlockedKernel::automatic;
   GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
+  // The same as a GPU would report it: automatic would pick the tiles there, and falls back to the strips.
+  small->state().properties.deviceType = VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU;
+  GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
 }
 
 TEST_CASE("WaveSim can raise its step rate to stay stable, when asked", "[wave][errors]") {

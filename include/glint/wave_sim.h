@@ -137,8 +137,9 @@ struct WaveSimDesc {
   // length. Only the pipelines a description needs are compiled: one step pipeline with blocking;
   // without it, one with a sponge edge and two otherwise (with and without obstacles).
   uint32_t substepsPerDispatch = 0;
-  // Which blocked kernel runs when substepsPerDispatch is 2..4 (ignored otherwise). sharedTiles on a
-  // device without 21168 bytes of compute shared memory fails with ErrorCode::missingFeature.
+  // Which blocked kernel runs when substepsPerDispatch is 2..4 (unused otherwise, but still checked to
+  // be one of the three values). sharedTiles with blocking on a device without 21168 bytes of compute
+  // shared memory fails with ErrorCode::missingFeature.
   WaveBlockedKernel blockedKernel = WaveBlockedKernel::automatic;
 };
 
