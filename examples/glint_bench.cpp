@@ -360,6 +360,8 @@ struct StartupFigures {
   double wavePipelineMs = 0;
   double totalMs() const { return contextMs + objectsMs; }
   uint64_t waveSimBytes = 0, toksvigBytes = 0, specularBytes = 0;
+  uint32_t substepsUsed = 1;                 // the start-up WaveSim's, as WaveSim resolved them
+  const char* blockedKernelUsed = "strips";  // (the blocked column's WaveSims resolve alike)
 };
 
 // plain and full run one step per dispatch (substepsPerDispatch = 1); `blocked` is the full set-up
@@ -513,6 +515,8 @@ int main(int argc, char** argv) {
       }
       startup.objectsMs = secondsSince(objectsStart) * 1e3;
       glint::WaveSim& sim = *simSlot;
+      startup.substepsUsed = sim.substepsPerDispatch();
+      startup.blockedKernelUsed = sim.blockedKernel() == glint::WaveBlockedKernel::sharedTiles ? "tiles" : "strips";
       startup.pipelines = pipelinesCreated;
       startup.pipelineMs = pipelineMs();
       const std::vector<std::byte> normals = bumpyNormals(256);
@@ -539,8 +543,8 @@ int main(int argc, char** argv) {
                   "summed over the threads (first use of all three: %.1f ms more)\n",
                   startup.contextMs, startup.objectsMs, startup.toksvigMs, startup.specularMs, startup.waveSimMs,
                   startup.totalMs(), startup.pipelines, startup.pipelineMs, startup.firstUseMs);
-    std::printf("  WaveSim 128^2 (substepsPerDispatch = %u) made %u pipelines in %.2f ms%s\n", substeps,
-                startup.wavePipelines, startup.wavePipelineMs, waveOnly ? " (--wave-only: no Toksvig or LUT objects)" : "");
+    std::printf("  WaveSim 128^2 (substepsPerDispatch = %u: %u in effect, blocked kernel %s: %s) made %u pipelines in %.2f ms%s\n",
+                substeps, startup.substepsUsed, options.blockedKernel.c_str(), startup.blockedKernelUsed, startup.wavePipelines, startup.wavePipelineMs, waveOnly ? " (--wave-only: no Toksvig or LUT objects)" : "");
     std::printf("memory held: WaveSim 128^2 %llu bytes, ToksvigMipGenerator 256^2 %llu, SpecularLutBaker 3 x 128^2 %llu\n",
                 (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
                 (unsigned long long)startup.specularBytes);
@@ -554,8 +558,11 @@ int main(int argc, char** argv) {
                    runs, quick ? "true" : "false");
       std::fprintf(file, "  \"mesa_shader_cache_disable\": %s,\n  \"glibc_tunables\": %s,\n", jsonString(shaderCacheDisable).c_str(),
                    jsonString(glibcTunables).c_str());
-      std::fprintf(file, "  \"substeps_per_dispatch\": %u,\n  \"blocked_kernel\": %s,\n", substeps,
-                   jsonString(options.blockedKernel).c_str());
+      std::fprintf(file,
+                   "  \"substeps_per_dispatch\": %u,\n  \"blocked_kernel\": %s,\n  \"substeps_per_dispatch_used\": %u,\n"
+                   "  \"blocked_kernel_used\": %s,\n",
+                   substeps, jsonString(options.blockedKernel).c_str(), startup.substepsUsed,
+                   jsonString(startup.blockedKernelUsed).c_str());
       return file;
     };
     auto closeJsonWithStartup = [&](std::FILE* file) {

@@ -1224,5 +1224,7 @@ float WaveSim::dampingPerStep() const { return state_->derived.dampingPerStep; }
 double WaveSim::stepRate() const { return state_->derived.stepRate; }
 uint64_t WaveSim::stepsRecorded() const { return state_->steps; }
 uint64_t WaveSim::framesRecorded() const { return state_->frame; }
+uint32_t WaveSim::substepsPerDispatch() const { return state_->derived.substeps; }
+WaveBlockedKernel WaveSim::blockedKernel() const { return state_->derived.blockedKernel; }
 
 }  // namespace glint

@@ -29,7 +29,8 @@ function(require_positive)  # require_positive(<key path...>): a number > 0
     message(FATAL_ERROR "${OUT}: ${ARGN} = '${value}' ${error}: expected a number > 0")
   endif()
 endfunction()
-foreach(key device driver lp_num_threads runs mesa_shader_cache_disable glibc_tunables substeps_per_dispatch blocked_kernel)
+foreach(key device driver lp_num_threads runs mesa_shader_cache_disable glibc_tunables substeps_per_dispatch blocked_kernel
+            substeps_per_dispatch_used blocked_kernel_used)
   require(${key})
 endforeach()
 foreach(key threads context_ms wavesim_ms toksvig_mips_ms specular_lut_ms objects_ms total_ms first_use_ms wavesim_128_bytes

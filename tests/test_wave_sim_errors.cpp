@@ -204,12 +204,26 @@ TEST_CASE("WaveSim's blocked kernel: a bad value is named, and the shared tiles 
   }
   desc.substepsPerDispatch = 1;  // no blocking: the kernel is not used, so nothing is missing
   GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
+  // What automatic resolves to: the strips on this CPU device, and as a GPU would report it, the tiles
+  // when their shared memory is there and the strips when it is not.
+  auto resolved = [&](Context& context) {
+    Result<WaveSim> sim = WaveSim::create(context, desc);
+    REQUIRE(sim.ok());
+    CHECK(sim->substepsPerDispatch() == 2);
+    return sim->blockedKernel();
+  };
   desc.substepsPerDispatch = 2;
   desc.blockedKernel = WaveBlockedKernel::automatic;
-  GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
-  // The same as a GPU would report it: automatic would pick the tiles there, and falls back to the strips.
+  CHECK(resolved(small.value()) == WaveBlockedKernel::registerStrips);
   small->state().properties.deviceType = VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU;
-  GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
+  CHECK(resolved(small.value()) == WaveBlockedKernel::registerStrips);
+  small->state().properties.limits.maxComputeSharedMemorySize = 21168;
+  CHECK(resolved(small.value()) == WaveBlockedKernel::sharedTiles);
+  desc.blockedKernel = WaveBlockedKernel::registerStrips;  // an explicit choice stands
+  CHECK(resolved(small.value()) == WaveBlockedKernel::registerStrips);
+  Result<WaveSim> plain = WaveSim::create(test::context(), WaveSimDesc{});
+  REQUIRE(plain.ok());
+  CHECK(plain->substepsPerDispatch() == 1);  // automatic: one step a dispatch
 }
 
 TEST_CASE("WaveSim can raise its step rate to stay stable, when asked", "[wave][errors]") {

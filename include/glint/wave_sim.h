@@ -284,6 +284,10 @@ class WaveSim {
   double stepRate() const;        // steps per second
   uint64_t stepsRecorded() const; // since create
   uint64_t framesRecorded() const;
+  // Temporal blocking as resolved from the description: the most steps a dispatch advances (1: the
+  // one-step path), and the kernel the blocked step runs (never automatic; used when the limit is > 1).
+  uint32_t substepsPerDispatch() const;
+  WaveBlockedKernel blockedKernel() const;
 
   struct State;
 
