@@ -544,7 +544,8 @@ int main(int argc, char** argv) {
                   startup.contextMs, startup.objectsMs, startup.toksvigMs, startup.specularMs, startup.waveSimMs,
                   startup.totalMs(), startup.pipelines, startup.pipelineMs, startup.firstUseMs);
     std::printf("  WaveSim 128^2 (substepsPerDispatch = %u: %u in effect, blocked kernel %s: %s) made %u pipelines in %.2f ms%s\n",
-                substeps, startup.substepsUsed, options.blockedKernel.c_str(), startup.blockedKernelUsed, startup.wavePipelines, startup.wavePipelineMs, waveOnly ? " (--wave-only: no Toksvig or LUT objects)" : "");
+                substeps, startup.substepsUsed, options.blockedKernel.c_str(), startup.blockedKernelUsed,
+                startup.wavePipelines, startup.wavePipelineMs, waveOnly ? " (--wave-only: no Toksvig or LUT objects)" : "");
     std::printf("memory held: WaveSim 128^2 %llu bytes, ToksvigMipGenerator 256^2 %llu, SpecularLutBaker 3 x 128^2 %llu\n",
                 (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
                 (unsigned long long)startup.specularBytes);

@@ -42,21 +42,18 @@ const int kSide = int(kWaveBlockTileSide);
 shared float heights[2][kSide * kSide];
 shared float factors[kSide * kSide];
 
-// The grid cell that loaded cell g (grid coordinates, possibly beyond an edge) stands for, or false
-// where g lies beyond a non-periodic edge (such cells are never read). g is at most kSide cells
-// outside, and the grid is at least 2 cells wide, so adding 8 * kSide * size makes the remainder's
-// operand positive.
-bool sourceCell(ivec2 g, out ivec2 source) {
-  source = g;
-  if (kPeriodicX) source.x = (g.x + 8 * kSide * kWidth) % kWidth;
-  else if (g.x < 0 || g.x >= kWidth) return false;
-  if (kPeriodicY) source.y = (g.y + 8 * kSide * kHeight) % kHeight;
-  else if (g.y < 0 || g.y >= kHeight) return false;
-  return true;
-}
-
+// Whether loaded cell g (grid coordinates, possibly beyond an edge) stands for a grid cell: false
+// beyond a non-periodic edge (such cells are neither loaded nor computed, and never read).
 bool present(ivec2 g) {
   return (kPeriodicX || (g.x >= 0 && g.x < kWidth)) && (kPeriodicY || (g.y >= 0 && g.y < kHeight));
+}
+
+// The grid cell a present loaded cell g stands for: wrapped along a periodic axis. g is at most kSide
+// cells outside, and the grid is at least 2 cells wide, so adding 8 * kSide * size makes the
+// remainder's operand positive.
+ivec2 sourceCell(ivec2 g) {
+  return ivec2(kPeriodicX ? (g.x + 8 * kSide * kWidth) % kWidth : g.x,
+               kPeriodicY ? (g.y + 8 * kSide * kHeight) % kHeight : g.y);
 }
 
 // The absorbing edge cell at loaded index `edge`, from its inward neighbour (as wave_step.glsl's
@@ -84,8 +81,9 @@ void main() {
 
   for (int ly = lid.y; ly < side; ly += groupSize.y) {
     for (int lx = lid.x; lx < side; lx += groupSize.x) {
-      ivec2 source;
-      if (!sourceCell(base + ivec2(lx, ly), source)) continue;
+      const ivec2 g = base + ivec2(lx, ly);
+      if (!present(g)) continue;
+      const ivec2 source = sourceCell(g);
       const int i = ly * side + lx;
       float h = imageLoad(heightNow, source).r;
       float hp = imageLoad(heightPrev, source).r;
@@ -101,7 +99,7 @@ void main() {
       }
       // Each grid cell once: the tile's own cells, not the halo's copies.
       if (count && !waveFinite(h) && lx >= halo && ly >= halo && lx < halo + kTile && ly < halo + kTile &&
-          insideGrid(base + ivec2(lx, ly)))
+          insideGrid(g))
         atomicAdd(guard.nonFiniteCells, 1u);
       heights[0][i] = h;
       heights[1][i] = hp;

@@ -68,9 +68,9 @@ void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
   // Two workgroups of strips across (128 cells each, the second partial) and two strips down (64 rows
   // each, the second one row): every kind of border between blocked strips. 161 = 10 x 16 + 1 and
   // 65 = 64 + 1: the last column lies in the halo of the strip before it, and the last row in the
-  // halo of the strips above, so those strips compute the edge cells too. The same holds for the
-  // tiles (32 x 32; 161 = 5 x 32 + 1, 65 = 2 x 32 + 1), whose Mur edge cells are then written one
-  // cell outside a substep's ring.
+  // halo of the strips above, so those strips compute the edge cells too. For the tiles (32 x 32;
+  // 161 = 5 x 32 + 1, 65 = 2 x 32 + 1) the last column and row start a tile: an absorbing edge cell
+  // there needs its inward neighbour from the tile's halo, and the tile before computes it in its own.
   desc.width = 161;
   desc.height = 65;
   desc.courantSquared = 0.45f;
