@@ -38,6 +38,26 @@ void zeroBeyondFixedEdges(ivec2 p, inout float left, inout float right, inout fl
 const bool kPeriodicX = kEdgeXMin == kWaveBoundaryPeriodic;  // checkEdges: both edges or neither
 const bool kPeriodicY = kEdgeYMin == kWaveBoundaryPeriodic;
 
+// The grid row or column that index i stands for along a periodic axis of `size` cells, for i no
+// further than `reach` cells outside (a blocked step's loaded cells): adding 8 * reach * size makes the
+// remainder's operand positive, since the grid is at least 2 cells wide.
+int wrapIndex(int i, int size, int reach) { return (i + 8 * reach * size) % size; }
+
+// One cell's Verlet step (REFERENCE.md 1.1): the new height from the cell's height hc, its h_prev hp and
+// its four neighbours as the edge rule gives them, with the cell's sponge sigma `factor` (1 outside a
+// band) when useFactor. One order of operations for every step kernel, the CPU reference's: that is
+// what keeps the blocked steps bit-equal to the one-step pass. Obstacles and the non-finite guard are
+// the caller's (each kernel has its own cheapest form of them).
+float verletHeight(float hc, float hp, float left, float right, float down, float up, float courantSquared,
+                   float dampingPerStep, bool useFactor, float factor) {
+  const float sum = ((left + right) + down) + up;
+  const float laplacian = sum - 4.0 * hc;
+  float v = (hc - hp) + courantSquared * laplacian;
+  v *= dampingPerStep;
+  if (useFactor) v *= factor;
+  return hc + v;
+}
+
 // The blocked steps' form of the rule, for cell (gx, gy) whose neighbours come from a tile or strip of
 // loaded cells: beyond a non-periodic edge the neighbour is the cell itself, or 0 beyond a fixed edge,
 // as the one-step pass's clamped loads and zeroBeyondFixedEdges give it. (Along a periodic axis the
@@ -51,6 +71,13 @@ void edgeRule(int gx, int gy, float hc, inout float left, inout float right, ino
 
 // A height as the published surface takes it: non-finite values read as 0.
 float clean(float value) { return waveFinite(value) ? value : 0.0; }
+
+// The published surface's texel (glint/wave_sim.h) from a cell's cleaned height hc, its cleaned
+// neighbours as the edge rule gives them and its cleaned h_prev: (h, dh/dx, dh/dy, h - h_prev), the
+// slopes by central differences in height units per cell. The publish pass and both blocked steps.
+vec4 surfaceTexel(float hc, float left, float right, float down, float up, float hPrev) {
+  return vec4(hc, (right - left) * 0.5, (up - down) * 0.5, hc - hPrev);
+}
 
 // Which edges are absorbing (Mur's rule). The step passes come in builds without Mur's edge code
 // (GLINT_WAVE_NO_ABSORBING, for descriptions without an absorbing edge): code behind a false

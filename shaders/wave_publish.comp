@@ -34,9 +34,6 @@ void main() {
     float right = heightAt(neighbourIndex(p.x + 1, kWidth, false, kEdgeXMax), p.y);
     float down = column[k], up = column[k + 2];
     zeroBeyondFixedEdges(p, left, right, down, up);
-    const float slopeX = (right - left) * 0.5;
-    const float slopeY = (up - down) * 0.5;
-    const float velocity = hc - clean(imageLoad(heightPrev, p).r);
-    imageStore(surface, p, vec4(hc, slopeX, slopeY, velocity));
+    imageStore(surface, p, surfaceTexel(hc, left, right, down, up, clean(imageLoad(heightPrev, p).r)));
   }
 }

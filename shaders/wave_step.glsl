@@ -49,12 +49,7 @@ float updateCell(ivec2 p, float hc, float down, float up) {
   float left = imageLoad(heightNow, ivec2(neighbourIndex(p.x - 1, kWidth, true, kEdgeXMin), p.y)).r;
   float right = imageLoad(heightNow, ivec2(neighbourIndex(p.x + 1, kWidth, false, kEdgeXMax), p.y)).r;
   zeroBeyondFixedEdges(p, left, right, down, up);
-  float sum = ((left + right) + down) + up;
-  float laplacian = sum - 4.0 * hc;
-  float v = (hc - hp) + pc.courantSquared * laplacian;
-  v *= pc.dampingPerStep;
-  if (kCellFactors) v *= factor;  // sigma, 1 outside a sponge band
-  float hn = hc + v;
+  float hn = verletHeight(hc, hp, left, right, down, up, pc.courantSquared, pc.dampingPerStep, kCellFactors, factor);
   return waveFinite(hn) ? hn : 0.0;
 }
 

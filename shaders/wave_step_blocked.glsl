@@ -66,7 +66,7 @@ float factors[kMax + 2][kLoaded];  // factors[d]: the cell factors of row r - d
 // The grid row or column that loaded index i (possibly beyond an edge) reads: wrapped along a periodic
 // axis, clamped otherwise (such cells are computed but never read by a cell inside the grid).
 int sourceIndex(int i, int size, bool periodic) {
-  return periodic ? (i + 8 * kLoaded * size) % size : clamp(i, 0, size - 1);
+  return periodic ? wrapIndex(i, size, kLoaded) : clamp(i, 0, size - 1);
 }
 
 // Mur's value for column c of an absorbing edge row at level s, from the inward row: its old heights
@@ -108,12 +108,7 @@ void advanceLevel(const int s, const int r, const int gx0, const bool useFactors
     float down = heights[s - 1][0][c];
     float up = heights[s - 1][2][c];
     edgeRule(gx, gy, hc, left, right, down, up);
-    const float sum = ((left + right) + down) + up;
-    const float laplacian = sum - 4.0 * hc;
-    float v = (hc - hpc) + pc.courantSquared * laplacian;
-    v *= pc.dampingPerStep;
-    if (useFactors) v *= factors[s][c];
-    const float hn = hc + v;
+    const float hn = verletHeight(hc, hpc, left, right, down, up, pc.courantSquared, pc.dampingPerStep, useFactors, factors[s][c]);
     // Selects, not branches: lavapipe masks every register write under a branch.
     next[c] = factors[s][c] < 0.0 || !waveFinite(hn) ? 0.0 : hn;  // an obstacle, or the guard
   }
@@ -245,7 +240,7 @@ void main() {
             float down = clean(pick(substeps, heights[1][0][c], heights[2][0][c], heights[3][0][c], heights[4][0][c]));
             float up = clean(pick(substeps, heights[1][2][c], heights[2][2][c], heights[3][2][c], heights[4][2][c]));
             edgeRule(gx, ro, hc, left, right, down, up);
-            imageStore(surface, ivec2(gx, ro), vec4(hc, (right - left) * 0.5, (up - down) * 0.5, hc - clean(donePrev[c])));
+            imageStore(surface, ivec2(gx, ro), surfaceTexel(hc, left, right, down, up, clean(donePrev[c])));
           }
         }
       }

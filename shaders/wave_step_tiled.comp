@@ -48,12 +48,10 @@ bool present(ivec2 g) {
   return (kPeriodicX || (g.x >= 0 && g.x < kWidth)) && (kPeriodicY || (g.y >= 0 && g.y < kHeight));
 }
 
-// The grid cell a present loaded cell g stands for: wrapped along a periodic axis. g is at most kSide
-// cells outside, and the grid is at least 2 cells wide, so adding 8 * kSide * size makes the
-// remainder's operand positive.
+// The grid cell a present loaded cell g (at most kSide cells outside) stands for: wrapped along a
+// periodic axis.
 ivec2 sourceCell(ivec2 g) {
-  return ivec2(kPeriodicX ? (g.x + 8 * kSide * kWidth) % kWidth : g.x,
-               kPeriodicY ? (g.y + 8 * kSide * kHeight) % kHeight : g.y);
+  return ivec2(kPeriodicX ? wrapIndex(g.x, kWidth, kSide) : g.x, kPeriodicY ? wrapIndex(g.y, kHeight, kSide) : g.y);
 }
 
 // The absorbing edge cell at loaded index `edge`, from its inward neighbour (as wave_step.glsl's
@@ -127,12 +125,7 @@ void main() {
           float down = heights[now][i - side];
           float up = heights[now][i + side];
           edgeRule(g.x, g.y, hc, left, right, down, up);
-          const float sum = ((left + right) + down) + up;
-          const float laplacian = sum - 4.0 * hc;
-          float v = (hc - hp) + pc.courantSquared * laplacian;
-          v *= pc.dampingPerStep;
-          if (useFactors) v *= factor;
-          hn = hc + v;
+          hn = verletHeight(hc, hp, left, right, down, up, pc.courantSquared, pc.dampingPerStep, useFactors, factor);
           if (!waveFinite(hn)) hn = 0.0;
         }
         heights[next][i] = hn;
@@ -171,7 +164,7 @@ void main() {
         float down = clean(heights[last][i - side]);
         float up = clean(heights[last][i + side]);
         edgeRule(g.x, g.y, hc, left, right, down, up);
-        imageStore(surface, g, vec4(hc, (right - left) * 0.5, (up - down) * 0.5, hc - clean(hp)));
+        imageStore(surface, g, surfaceTexel(hc, left, right, down, up, clean(hp)));
       }
     }
   }
