@@ -4,10 +4,10 @@
 # -O, checks it with spirv-val and turns it into a header <stem>_<stage>.spv.h holding
 # `inline constexpr uint32_t <stem>_<stage>[]`. glslang's SPIR-V is unoptimized (every function call,
 # local variable and temporary as written), and a driver that compiles at pipeline creation pays for it
-# there: spirv-opt halved lavapipe's vkCreateComputePipelines for the Toksvig single-pass shader (README,
-# Performance). spirv-opt does no unsafe floating-point rewrites; the driver may still fuse or order
-# arithmetic differently, and results stay within the tests' tolerances (the pond's frames moved by at
-# most 1 in 255).
+# there: spirv-opt halved lavapipe's vkCreateComputePipelines for the Toksvig single-pass shader
+# (examples/bench/README.md). spirv-opt does no unsafe floating-point rewrites; the driver may still
+# fuse or order arithmetic differently, and results stay within the tests' tolerances (the pond's frames
+# moved by at most 1 in 255).
 # glslangValidator writes a depfile, so a change to any #included file rebuilds the shader.
 # <name> becomes an INTERFACE target whose include directory holds the generated headers.
 function(glint_embed_shaders)

@@ -434,7 +434,7 @@ int main(int argc, char** argv) {
     const char* cacheEnv = std::getenv("MESA_SHADER_CACHE_DISABLE");
     const std::string shaderCacheDisable = cacheEnv ? cacheEnv : "unset";
     // glibc reads its tunables at process start; recorded because glibc.malloc.hugetlb=1 changes how much
-    // lavapipe's pipeline creation pays for page faults (README, Performance).
+    // lavapipe's pipeline creation pays for page faults (examples/bench/README.md, Start-up).
     const char* tunablesEnv = std::getenv("GLIBC_TUNABLES");
     const std::string glibcTunables = tunablesEnv ? tunablesEnv : "unset";
     glint::HeadlessDesc headlessDesc;
@@ -462,7 +462,7 @@ int main(int argc, char** argv) {
       // Each object's create() is timed on the thread that runs it; with two threads, a second thread
       // creates the WaveSim while this one creates the Toksvig generator and the LUT baker. The longer job
       // runs here because a new thread's malloc arena starts empty and every page it grows faults: the
-      // other way round, the objects took 49-54 ms instead of 43-47 (README, Performance).
+      // other way round, the objects took 49-54 ms instead of 43-47 (examples/bench/README.md, Start-up).
       startup.threads = waveOnly ? 1 : options.startupThreads;  // --wave-only makes one object
       std::optional<glint::WaveSim> simSlot;
       std::optional<glint::ToksvigMipGenerator> mips;

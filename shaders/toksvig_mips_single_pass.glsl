@@ -111,7 +111,7 @@ uint edgeRow(uint level, uint x, uint k) { return edgeOffset(level) + 2u * virtu
 // Which outputs the stores may write. In the _normals builds (GLINT_TOKSVIG_NORMALS_ONLY: no factor
 // chain, no roughness) the SPIR-V holds no factor or alpha store at all. Code behind a false specialization
 // constant is not free on lavapipe at pipeline creation: the normals-only build made the first
-// generator's pipeline about a third cheaper to create (README, Performance).
+// generator's pipeline about a third cheaper to create (examples/bench/README.md).
 #ifdef GLINT_TOKSVIG_NORMALS_ONLY
 #define GLINT_STORES_FACTOR false
 #define GLINT_STORES_ALPHA false
@@ -253,7 +253,7 @@ vec4 packedTexel(uint word, uvec2 p) {
 // The 4 x 4 base texels at `at` (x a multiple of 4): level 0, the four level-1 texels they make, and
 // their sum. Two rows at a time: one fetch per row gives two level-1 texels. The texels of a row pair
 // go through a loop, not written out: one copy of the decode and store instead of eight made the
-// pipeline about 30% cheaper to create on lavapipe, and the chain no slower (README, Performance).
+// pipeline about 30% cheaper to create on lavapipe, and the chain no slower (examples/bench/README.md).
 vec4 baseBlock(uvec2 at) {
   vec4 sum = vec4(0.0);
   [[dont_unroll]] for (uint half_ = 0u; half_ < 2u; ++half_) {

@@ -38,7 +38,7 @@ void noteHeight(float h) { nonFiniteHere += waveFinite(h) ? 0u : 1u; }
 
 // Mur's edge writes are eight sites in every row of the unrolled column: descriptions without an
 // absorbing edge use the build without them (kAbsXMin, wave_common.glsl), which creates about a quarter
-// faster (README, Performance).
+// faster (examples/bench/README.md).
 float cellFactor(ivec2 p) { return kCellFactors ? imageLoad(cellFactors, p).r : 1.0; }
 
 float updateCell(ivec2 p, float hc, float down, float up) {
