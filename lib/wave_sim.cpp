@@ -97,9 +97,6 @@ struct Derived {
   WaveBlockedKernel blockedKernel = WaveBlockedKernel::registerStrips;  // resolved: never automatic
 };
 
-// What the shared-tile kernel keeps in shared memory: h, h_prev and the cell factors of a tile and its halo.
-constexpr uint32_t kTileSharedBytes = 3 * gpu::kWaveBlockTileSide * gpu::kWaveBlockTileSide * sizeof(float);
-
 Status checkEdges(const WaveSimDesc& desc) {
   const WaveEdges& e = desc.edges;
   const struct {
@@ -181,10 +178,11 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
   Derived derived;
   derived.substeps = desc.substepsPerDispatch;
   const uint32_t sharedLimit = context.properties.limits.maxComputeSharedMemorySize;
-  const bool tilesFit = sharedLimit >= kTileSharedBytes;
+  const bool tilesFit = sharedLimit >= gpu::kWaveBlockTileSharedBytes;
   if (desc.substepsPerDispatch > 1 && desc.blockedKernel == WaveBlockedKernel::sharedTiles && !tilesFit)
     return Status::error(ErrorCode::missingFeature,
-                         "WaveSimDesc.blockedKernel = sharedTiles: the kernel needs " + std::to_string(kTileSharedBytes) +
+                         "WaveSimDesc.blockedKernel = sharedTiles: the kernel needs " +
+                             std::to_string(gpu::kWaveBlockTileSharedBytes) +
                              " bytes of compute shared memory and this device has " + std::to_string(sharedLimit) +
                              " (use registerStrips or automatic)");
   derived.blockedKernel = desc.blockedKernel;

@@ -81,6 +81,10 @@ GLINT_CONST uint kWaveMaxSubsteps = 4;
 // square tile in shared memory, loaded with a halo of up to kWaveMaxSubsteps + 1 cells.
 GLINT_CONST uint kWaveBlockTile = 32;
 GLINT_CONST uint kWaveBlockTileSide = kWaveBlockTile + 2 * (kWaveMaxSubsteps + 1);
+// Its shared memory: kWaveBlockTilePlanes planes of kWaveBlockTileSide^2 floats (h and h_prev, which
+// alternate, and the cell factors). WaveSim checks the device's maxComputeSharedMemorySize against it.
+GLINT_CONST uint kWaveBlockTilePlanes = 3;
+GLINT_CONST uint kWaveBlockTileSharedBytes = kWaveBlockTilePlanes * kWaveBlockTileSide * kWaveBlockTileSide * 4u;
 // The cell factor image holds, per cell, the sponge factor sigma (1 outside a band) or this value
 // (any negative) for an obstacle cell.
 GLINT_CONST float kWaveObstacleFactor = -1.0;

@@ -37,10 +37,11 @@ WaveStepConstants pc;  // = pushed, read once at the top of main (shader_interfa
 
 const int kTile = int(kWaveBlockTile);
 const int kSide = int(kWaveBlockTileSide);
-// [plane][cell]: plane (s - 1) & 1 holds h during substep s and the other one h_prev, which the
-// substep overwrites with h_new cell by cell (each cell reads only its own h_prev).
-shared float heights[2][kSide * kSide];
-shared float factors[kSide * kSide];
+// [plane][cell]: of planes 0 and 1, plane (s - 1) & 1 holds h during substep s and the other one h_prev,
+// which the substep overwrites with h_new cell by cell (each cell reads only its own h_prev); plane
+// kFactorPlane holds the cell factors. shader_interface.h sizes it for the library's shared-memory check.
+const int kFactorPlane = 2;
+shared float planes[kWaveBlockTilePlanes][kSide * kSide];
 
 // Whether loaded cell g (grid coordinates, possibly beyond an edge) stands for a grid cell: false
 // beyond a non-periodic edge (such cells are neither loaded nor computed, and never read).
@@ -57,7 +58,7 @@ ivec2 sourceCell(ivec2 g) {
 // The absorbing edge cell at loaded index `edge`, from its inward neighbour (as wave_step.glsl's
 // writeMurCell).
 void writeMurCell(int now, int next, int edge, float hIn, float inNew, float coefficient) {
-  heights[next][edge] = murValue(hIn, inNew, heights[now][edge], factors[edge], coefficient);
+  planes[next][edge] = murValue(hIn, inNew, planes[now][edge], planes[kFactorPlane][edge], coefficient);
 }
 
 void main() {
@@ -99,9 +100,9 @@ void main() {
       if (count && !waveFinite(h) && lx >= halo && ly >= halo && lx < halo + kTile && ly < halo + kTile &&
           insideGrid(g))
         atomicAdd(guard.nonFiniteCells, 1u);
-      heights[0][i] = h;
-      heights[1][i] = hp;
-      factors[i] = factor;
+      planes[0][i] = h;
+      planes[1][i] = hp;
+      planes[kFactorPlane][i] = factor;
     }
   }
   barrier();
@@ -115,20 +116,20 @@ void main() {
         if (!present(g)) continue;
         if (isMurCell(g)) continue;  // written by its inward neighbour below
         const int i = ly * side + lx;
-        const float hc = heights[now][i];
-        const float factor = factors[i];
+        const float hc = planes[now][i];
+        const float factor = planes[kFactorPlane][i];
         float hn = 0.0;
         if (!(factor < 0.0)) {  // not an obstacle
-          const float hp = heights[next][i];
-          float left = heights[now][i - 1];
-          float right = heights[now][i + 1];
-          float down = heights[now][i - side];
-          float up = heights[now][i + side];
+          const float hp = planes[next][i];
+          float left = planes[now][i - 1];
+          float right = planes[now][i + 1];
+          float down = planes[now][i - side];
+          float up = planes[now][i + side];
           edgeRule(g.x, g.y, hc, left, right, down, up);
           hn = verletHeight(hc, hp, left, right, down, up, pc.courantSquared, pc.dampingPerStep, useFactors, factor);
           if (!waveFinite(hn)) hn = 0.0;
         }
-        heights[next][i] = hn;
+        planes[next][i] = hn;
         if (kAbsXMin && g.x == 1) writeMurCell(now, next, i - 1, hc, hn, pc.murCoefficient);
         if (kAbsXMax && g.x == kWidth - 2) writeMurCell(now, next, i + 1, hc, hn, pc.murCoefficient);
         if (kAbsYMin && g.y == 1) writeMurCell(now, next, i - side, hc, hn, pc.murCoefficient);
@@ -152,17 +153,17 @@ void main() {
       const ivec2 g = base + ivec2(lx, ly);
       if (!insideGrid(g)) continue;
       const int i = ly * side + lx;
-      const float h = heights[last][i];
-      const float hp = heights[last ^ 1][i];
+      const float h = planes[last][i];
+      const float hp = planes[last ^ 1][i];
       imageStore(outNow, g, vec4(h));
       imageStore(outPrev, g, vec4(hp));
       if (publish) {
         // As wave_publish.comp: neighbours beyond an edge as the step sees them.
         const float hc = clean(h);
-        float left = clean(heights[last][i - 1]);
-        float right = clean(heights[last][i + 1]);
-        float down = clean(heights[last][i - side]);
-        float up = clean(heights[last][i + side]);
+        float left = clean(planes[last][i - 1]);
+        float right = clean(planes[last][i + 1]);
+        float down = clean(planes[last][i - side]);
+        float up = clean(planes[last][i + side]);
         edgeRule(g.x, g.y, hc, left, right, down, up);
         imageStore(surface, g, surfaceTexel(hc, left, right, down, up, clean(hp)));
       }
