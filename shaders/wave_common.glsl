@@ -2,6 +2,13 @@
 // neighbour beyond an edge (glint::WaveBoundary), which edges are absorbing, the finiteness test of the
 // non-finite guard, the published surface's cleaning and the footprints' displacement.
 // The includer may define GLINT_WAVE_NO_ABSORBING (see kAbsXMin); it must include shader_interface.h first.
+//
+// These functions, and the blocked steps that inline them once per column and level, are written as
+// selects between values computed beforehand: no `if` around an assignment, no early return, and no
+// && or || whose right side is more than a name or a constant. glslang compiles each of those to a
+// branch, spirv-opt keeps them, and lavapipe's vkCreateComputePipelines grows with the blocks it
+// processes: the register strips went from 3004 blocks and 172-194 ms to 145 blocks and about 60 ms
+// (examples/bench/README.md). lavapipe runs both sides of a branch anyway, and the values are the same.
 #ifndef GLINT_WAVE_COMMON_GLSL
 #define GLINT_WAVE_COMMON_GLSL
 
@@ -13,7 +20,10 @@ layout(constant_id = kWaveSpecEdgeXMax) const uint kEdgeXMax = kWaveBoundaryRefl
 layout(constant_id = kWaveSpecEdgeYMin) const uint kEdgeYMin = kWaveBoundaryReflective;
 layout(constant_id = kWaveSpecEdgeYMax) const uint kEdgeYMax = kWaveBoundaryReflective;
 
-bool waveFinite(float value) { return !(isnan(value) || isinf(value)); }
+bool waveFinite(float value) {
+  const bool nan = isnan(value), inf = isinf(value);
+  return !(nan || inf);
+}
 
 bool insideGrid(ivec2 p) { return p.x >= 0 && p.y >= 0 && p.x < kWidth && p.y < kHeight; }
 
@@ -54,7 +64,8 @@ float verletHeight(float hc, float hp, float left, float right, float down, floa
   const float laplacian = sum - 4.0 * hc;
   float v = (hc - hp) + courantSquared * laplacian;
   v *= dampingPerStep;
-  if (useFactor) v *= factor;
+  const float factored = v * factor;
+  v = useFactor ? factored : v;
   return hc + v;
 }
 
@@ -63,10 +74,17 @@ float verletHeight(float hc, float hp, float left, float right, float down, floa
 // as the one-step pass's clamped loads and zeroBeyondFixedEdges give it. (Along a periodic axis the
 // loaded cells hold the wrapped ones, so nothing changes.)
 void edgeRule(int gx, int gy, float hc, inout float left, inout float right, inout float down, inout float up) {
-  if (!kPeriodicX && gx == 0) left = kEdgeXMin == kWaveBoundaryFixed ? 0.0 : hc;
-  if (!kPeriodicX && gx == kWidth - 1) right = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
-  if (!kPeriodicY && gy == 0) down = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
-  if (!kPeriodicY && gy == kHeight - 1) up = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
+  const float beyondXMin = kEdgeXMin == kWaveBoundaryFixed ? 0.0 : hc;
+  const float beyondXMax = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
+  const float beyondYMin = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
+  const float beyondYMax = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
+  const int lastColumn = kWidth - 1, lastRow = kHeight - 1;
+  const bool atXMin = !kPeriodicX && gx == 0, atXMax = !kPeriodicX && gx == lastColumn;
+  const bool atYMin = !kPeriodicY && gy == 0, atYMax = !kPeriodicY && gy == lastRow;
+  left = atXMin ? beyondXMin : left;
+  right = atXMax ? beyondXMax : right;
+  down = atYMin ? beyondYMin : down;
+  up = atYMax ? beyondYMax : up;
 }
 
 // A height as the published surface takes it: non-finite values read as 0.
@@ -94,33 +112,33 @@ const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
 // Mur's new height for an absorbing edge cell (old height hEdge, cell factor edgeFactor) from its inward
 // neighbour's old (hIn) and new (inNew) heights: 0 for an obstacle or a non-finite result.
 float murValue(float hIn, float inNew, float hEdge, float edgeFactor, float coefficient) {
-  float value = 0.0;
-  if (!(edgeFactor < 0.0)) {
-    value = hIn + coefficient * (inNew - hEdge);
-    if (!waveFinite(value)) value = 0.0;
-  }
-  return value;
+  const float value = hIn + coefficient * (inNew - hEdge);
+  const bool water = !(edgeFactor < 0.0), finite = waveFinite(value);
+  return water && finite ? value : 0.0;
 }
 
 // Whether grid cell p lies on an absorbing edge: such a cell is written by its inward neighbour.
 bool isMurCell(ivec2 p) {
-  return (kAbsXMin && p.x == 0) || (kAbsXMax && p.x == kWidth - 1) || (kAbsYMin && p.y == 0) ||
-         (kAbsYMax && p.y == kHeight - 1);
+  const int lastColumn = kWidth - 1, lastRow = kHeight - 1;
+  const bool xMin = kAbsXMin && p.x == 0, xMax = kAbsXMax && p.x == lastColumn;
+  const bool yMin = kAbsYMin && p.y == 0, yMax = kAbsYMax && p.y == lastRow;
+  return xMin || xMax || yMin || yMax;
 }
 
 // A queued footprint's displacement (a drop, or a body's old or new pose) at a cell centre, as
 // glint::reference::WaveFootprint gives it: the disturbance pass and the blocked step land them alike.
 float footprintValue(WaveFootprintData f, vec2 centre) {
-  float dx = centre.x - f.x;
-  float dy = centre.y - f.y;
+  const float dx = centre.x - f.x;
+  const float dy = centre.y - f.y;
   // f.unused holds the half size of the footprint's bounding box plus a cell: beyond it the value is 0.
-  if (abs(dx) > f.unused || abs(dy) > f.unused) return 0.0;
-  float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
-  float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
-  float q = u * u + w * w;
-  if (!(q < 1.0)) return 0.0;
-  float t = 1.0 - q;
-  return f.scale * (t * t);
+  const float reachX = abs(dx), reachY = abs(dy);
+  const bool inBox = !(reachX > f.unused || reachY > f.unused);
+  const float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
+  const float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
+  const float q = u * u + w * w;
+  const float t = 1.0 - q;
+  const float value = f.scale * (t * t);
+  return inBox && q < 1.0 ? value : 0.0;
 }
 
 #endif

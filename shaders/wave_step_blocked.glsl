@@ -66,7 +66,8 @@ float factors[kMax + 2][kLoaded];  // factors[d]: the cell factors of row r - d
 // The grid row or column that loaded index i (possibly beyond an edge) reads: wrapped along a periodic
 // axis, clamped otherwise (such cells are computed but never read by a cell inside the grid).
 int sourceIndex(int i, int size, bool periodic) {
-  return periodic ? wrapIndex(i, size, kLoaded) : clamp(i, 0, size - 1);
+  const int wrapped = wrapIndex(i, size, kLoaded), clamped = clamp(i, 0, size - 1);
+  return periodic ? wrapped : clamped;
 }
 
 // Mur's value for column c of an absorbing edge row at level s, from the inward row: its old heights
@@ -74,24 +75,31 @@ int sourceIndex(int i, int size, bool periodic) {
 // and the edge cell's factor. A corner between two absorbing edges takes its diagonal neighbour. The
 // tests on c keep the reads inside the level's exact columns (see the x edges in advanceLevel).
 float murRowCell(const int s, const int c, const int gx0, const int inSlot, const int edgeSlot, float edgeFactor) {
-  const int gx = gx0 + c;
+  const int gx = gx0 + c, lastColumn = kWidth - 1;
   float hIn = heights[s - 1][inSlot][c], inNew = heights[s][2][c], coefficient = pc.murCoefficient;
-  if (kAbsXMin && c + 1 < kLoaded - s && gx == 0) {
-    hIn = heights[s - 1][inSlot][c + 1];
-    inNew = heights[s][2][c + 1];
-    coefficient = pc.murDiagonalCoefficient;
+  // The tests on c are constants once unrolled; the corner tests are selects.
+  if (c + 1 < kLoaded - s) {
+    const float cornerIn = heights[s - 1][inSlot][c + 1], cornerNew = heights[s][2][c + 1];
+    const bool corner = kAbsXMin && gx == 0;
+    hIn = corner ? cornerIn : hIn;
+    inNew = corner ? cornerNew : inNew;
+    coefficient = corner ? pc.murDiagonalCoefficient : coefficient;
   }
-  if (kAbsXMax && c > s && gx == kWidth - 1) {
-    hIn = heights[s - 1][inSlot][c - 1];
-    inNew = heights[s][2][c - 1];
-    coefficient = pc.murDiagonalCoefficient;
+  if (c > s) {
+    const float cornerIn = heights[s - 1][inSlot][c - 1], cornerNew = heights[s][2][c - 1];
+    const bool corner = kAbsXMax && gx == lastColumn;
+    hIn = corner ? cornerIn : hIn;
+    inNew = corner ? cornerNew : inNew;
+    coefficient = corner ? pc.murDiagonalCoefficient : coefficient;
   }
   return murValue(hIn, inNew, heights[s - 1][edgeSlot][c], edgeFactor, coefficient);
 }
 
 // Level n's value of four, n = 1..4: selects, since lavapipe runs every case of a branch (masked).
 float pick(int n, float one, float two, float three, float four) {
-  return n == 1 ? one : (n == 2 ? two : (n == 3 ? three : four));
+  const float threeOrFour = n == 3 ? three : four;
+  const float twoOrMore = n == 2 ? two : threeOrFour;
+  return n == 1 ? one : twoOrMore;
 }
 
 // Level s's row r - s (see main).
@@ -110,7 +118,8 @@ void advanceLevel(const int s, const int r, const int gx0, const bool useFactors
     edgeRule(gx, gy, hc, left, right, down, up);
     const float hn = verletHeight(hc, hpc, left, right, down, up, pc.courantSquared, pc.dampingPerStep, useFactors, factors[s][c]);
     // Selects, not branches: lavapipe masks every register write under a branch.
-    next[c] = factors[s][c] < 0.0 || !waveFinite(hn) ? 0.0 : hn;  // an obstacle, or the guard
+    const bool obstacle = factors[s][c] < 0.0, finite = waveFinite(hn);
+    next[c] = obstacle || !finite ? 0.0 : hn;  // an obstacle, or the guard
   }
   // Absorbing x edges, from the inward neighbour in this row. Over the level's whole exact range: an
   // edge cell in the last exact column still feeds the next levels (and at the last level the slopes).
@@ -119,17 +128,25 @@ void advanceLevel(const int s, const int r, const int gx0, const bool useFactors
   // the reads inside the level's columns.
   if (kAbsXMin || kAbsXMax) {
     [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
-      const int gx = gx0 + c;
-      if (kAbsXMin && c + 1 < kLoaded - s && gx == 0)
-        next[c] = murValue(heights[s - 1][1][c + 1], next[c + 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
-      if (kAbsXMax && c > s && gx == kWidth - 1)
-        next[c] = murValue(heights[s - 1][1][c - 1], next[c - 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
+      const int gx = gx0 + c, lastColumn = kWidth - 1;
+      if (c + 1 < kLoaded - s) {  // a constant once unrolled, as c > s below
+        const float mur = murValue(heights[s - 1][1][c + 1], next[c + 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
+        next[c] = kAbsXMin && gx == 0 ? mur : next[c];
+      }
+      if (c > s) {
+        const float mur = murValue(heights[s - 1][1][c - 1], next[c - 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
+        next[c] = kAbsXMax && gx == lastColumn ? mur : next[c];
+      }
     }
   }
   // An absorbing last row, from the row before it (level s's newest row so far); its corners
   // between two absorbing edges from the diagonal neighbour.
-  if (kAbsYMax && gy == kHeight - 1) {
-    [[unroll]] for (int c = s; c < kLoaded - s; ++c) next[c] = murRowCell(s, c, gx0, 0, 1, factors[s][c]);
+  if (kAbsYMax) {
+    const bool lastRow = gy == kHeight - 1;
+    [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
+      const float mur = murRowCell(s, c, gx0, 0, 1, factors[s][c]);
+      next[c] = lastRow ? mur : next[c];
+    }
   }
   [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
     heights[s][0][c] = heights[s][1][c];
@@ -138,8 +155,12 @@ void advanceLevel(const int s, const int r, const int gx0, const bool useFactors
   }
   // An absorbing first row, now that the second row of this level is known (its slot 1; the second
   // row is slot 2). No level has read it yet: level s + 1 computes the first row next.
-  if (kAbsYMin && gy == 1) {
-    [[unroll]] for (int c = s; c < kLoaded - s; ++c) heights[s][1][c] = murRowCell(s, c, gx0, 1, 0, factors[s + 1][c]);
+  if (kAbsYMin) {
+    const bool secondRow = gy == 1;
+    [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
+      const float mur = murRowCell(s, c, gx0, 1, 0, factors[s + 1][c]);
+      heights[s][1][c] = secondRow ? mur : heights[s][1][c];
+    }
   }
 }
 
@@ -174,7 +195,8 @@ void main() {
       const ivec2 q = ivec2(sourceColumn[c], sourceRow);
       h[c] = imageLoad(heightNow, q).r;
       hp[c] = imageLoad(heightPrev, q).r;
-      factor[c] = useFactors ? imageLoad(cellFactors, q).r : 1.0;
+      const float loadedFactor = imageLoad(cellFactors, q).r;  // bound whether or not it is used
+      factor[c] = useFactors ? loadedFactor : 1.0;
     }
     if (land) {
       float delta[kLoaded];
@@ -185,16 +207,17 @@ void main() {
           delta[c] += footprintValue(footprint, vec2(sourceColumn[c], sourceRow) + 0.5);
       }
       [[unroll]] for (int c = 0; c < kLoaded; ++c) {
-        if (!(factor[c] < 0.0) && delta[c] != 0.0) {
-          h[c] += delta[c];
-          hp[c] += delta[c];
-        }
+        const bool water = !(factor[c] < 0.0), moved = delta[c] != 0.0;
+        const float hMoved = h[c] + delta[c], hpMoved = hp[c] + delta[c];
+        h[c] = water && moved ? hMoved : h[c];
+        hp[c] = water && moved ? hpMoved : hp[c];
       }
     }
     [[unroll]] for (int c = 0; c < kLoaded; ++c) {
       // Each grid cell once: the strip's own cells, not the halo's copies.
-      if (count && c >= kHalo && c < kHalo + kStrip && gx0 + c < kWidth && r >= y0 && r <= lastRow && !waveFinite(h[c]))
-        nonFinite += 1u;
+      const bool own = c >= kHalo && c < kHalo + kStrip, inGrid = gx0 + c < kWidth, inRows = r >= y0 && r <= lastRow;
+      const bool bad = !waveFinite(h[c]);
+      nonFinite += count && own && inGrid && inRows && bad ? 1u : 0u;
       heights[0][0][c] = heights[0][1][c];
       heights[0][1][c] = heights[0][2][c];
       heights[0][2][c] = h[c];
