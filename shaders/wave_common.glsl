@@ -53,20 +53,23 @@ const bool kPeriodicY = kEdgeYMin == kWaveBoundaryPeriodic;
 // remainder's operand positive, since the grid is at least 2 cells wide.
 int wrapIndex(int i, int size, int reach) { return (i + 8 * reach * size) % size; }
 
-// One cell's Verlet step (REFERENCE.md 1.1): the new height from the cell's height hc, its h_prev hp and
-// its four neighbours as the edge rule gives them, with the cell's sponge sigma `factor` (1 outside a
-// band) when useFactor. One order of operations for every step kernel, the CPU reference's: that is
-// what keeps the blocked steps bit-equal to the one-step pass. Obstacles and the non-finite guard are
-// the caller's (each kernel has its own cheapest form of them).
+// One cell's Verlet step: h_new = h + d * sigma * ((h - h_prev) + k * laplacian), from the cell's height
+// hc, its h_prev hp and its four neighbours as the edge rule gives them, with the cell's sponge sigma
+// `factor` (1 outside a band) when useFactor. One order of operations for every step kernel, the CPU
+// reference's, and `precise` (no multiply fused into an add, which SPIR-V otherwise allows a driver
+// or spirv-opt to do differently in each kernel): that is what keeps the blocked steps bit-equal to the
+// one-step pass on any device. Obstacles and the non-finite guard are the caller's (each kernel has its
+// own cheapest form of them).
 float verletHeight(float hc, float hp, float left, float right, float down, float up, float courantSquared,
                    float dampingPerStep, bool useFactor, float factor) {
-  const float sum = ((left + right) + down) + up;
-  const float laplacian = sum - 4.0 * hc;
-  float v = (hc - hp) + courantSquared * laplacian;
+  precise float sum = ((left + right) + down) + up;
+  precise float laplacian = sum - 4.0 * hc;
+  precise float v = (hc - hp) + courantSquared * laplacian;
   v *= dampingPerStep;
-  const float factored = v * factor;
+  precise float factored = v * factor;
   v = useFactor ? factored : v;
-  return hc + v;
+  precise float hn = hc + v;
+  return hn;
 }
 
 // The blocked steps' form of the rule, for cell (gx, gy) whose neighbours come from a tile or strip of
@@ -112,7 +115,7 @@ const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
 // Mur's new height for an absorbing edge cell (old height hEdge, cell factor edgeFactor) from its inward
 // neighbour's old (hIn) and new (inNew) heights: 0 for an obstacle or a non-finite result.
 float murValue(float hIn, float inNew, float hEdge, float edgeFactor, float coefficient) {
-  const float value = hIn + coefficient * (inNew - hEdge);
+  precise float value = hIn + coefficient * (inNew - hEdge);
   const bool water = !(edgeFactor < 0.0), finite = waveFinite(value);
   return water && finite ? value : 0.0;
 }
@@ -128,16 +131,16 @@ bool isMurCell(ivec2 p) {
 // A queued footprint's displacement (a drop, or a body's old or new pose) at a cell centre, as
 // glint::reference::WaveFootprint gives it: the disturbance pass and the blocked step land them alike.
 float footprintValue(WaveFootprintData f, vec2 centre) {
-  const float dx = centre.x - f.x;
-  const float dy = centre.y - f.y;
+  precise float dx = centre.x - f.x;
+  precise float dy = centre.y - f.y;
   // f.unused holds the half size of the footprint's bounding box plus a cell: beyond it the value is 0.
   const float reachX = abs(dx), reachY = abs(dy);
   const bool inBox = !(reachX > f.unused || reachY > f.unused);
-  const float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
-  const float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
-  const float q = u * u + w * w;
-  const float t = 1.0 - q;
-  const float value = f.scale * (t * t);
+  precise float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
+  precise float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
+  precise float q = u * u + w * w;
+  precise float t = 1.0 - q;
+  precise float value = f.scale * (t * t);
   return inBox && q < 1.0 ? value : 0.0;
 }
 

@@ -6,14 +6,14 @@
 #include "shader_interface.h"
 #include "wave_common.glsl"
 
-// One Verlet step of the wave equation (REFERENCE.md 1.1) in ONE dispatch for every boundary mode. Each
-// invocation advances a column of kWaveStepRows cells: it loads the column's heights once, with one row
-// above and one below, so up and down neighbours come from registers and a cell costs about 5.5 image
-// accesses instead of 7. Reads h (heightNow) and each cell's own h_prev, and writes h_new over h_prev:
-// no invocation reads a texel of heightPrev that another one writes. A cell on an absorbing edge is
-// written by its inward neighbour, which alone knows that neighbour's new height (Mur's rule needs
-// it), so the edge cell itself is skipped and never touches heightPrev.
-// Mirrors glint::reference::WaveReference::step operation by operation.
+// One Verlet step of the wave equation (verletHeight, wave_common.glsl) in ONE dispatch for every boundary
+// mode. Each invocation advances a column of kWaveStepRows cells: it loads the column's heights once, with
+// one row above and one below, so up and down neighbours come from registers and a cell costs about 5.5
+// image accesses instead of 7. Reads h (heightNow) and each cell's own h_prev, and writes h_new over
+// h_prev: no invocation reads a texel of heightPrev that another one writes. A cell on an absorbing edge is
+// written by its inward neighbour, which alone knows that neighbour's new height (Mur's rule needs it), so
+// the edge cell itself is skipped and never touches heightPrev. Mirrors
+// glint::reference::WaveReference::step operation by operation.
 
 // The sponge factor and the obstacle mark come baked per cell in one image (see wave_disturb.glsl),
 // so a step pays one load for both instead of a mask load and the band distance math.

@@ -17,7 +17,12 @@
 // neighbouring strips' halos, so nothing may overwrite it in this dispatch.
 //
 // Every array index is a compile-time constant once the [[unroll]] loops are unrolled (spirv-opt does
-// it: their bounds are constants), so the windows need no indexed memory. A loop bound that depended on
+// it: their bounds are constants), so the windows need no indexed memory. The unrolling has a cost:
+// spirv-opt 2023.1 (Debian 12) drops the NoContraction decorations that wave_common.glsl's `precise`
+// puts on the arithmetic from every unrolled copy but the first, and its folding then fuses some
+// multiplies into adds (GLSL.std.450 Fma). lavapipe evaluates those as a multiply and an add, so the
+// results stay bit-equal there (the tests); a GPU driver would fuse them, which is one more reason the
+// tiles are the GPU kernel. (SPIRV-Tools fixed the unroller in 2025.) A loop bound that depended on
 // an outer loop's variable stopped the unrolling, and the step ran at a third of the bare stencil's speed.
 //
 // Level s of column c is exact when c is at least s from the loaded border (an absorbing edge cell too:

@@ -56,7 +56,9 @@
 namespace glint {
 
 // The blocked step's kernel (WaveSimDesc::substepsPerDispatch 2..4). Both give the one-step path's
-// results bit for bit; they differ in where the cells live between substeps. Figures: README,
+// results bit for bit (on a GPU, registerStrips only where the driver evaluates a fused multiply-add as
+// a multiply and an add, as lavapipe does: see below); they differ in where the cells live between
+// substeps. Figures: README,
 // Performance (lavapipe timed with glint-bench; RADV's NAVI21 compiled through Mesa's null device,
 // RADV_FORCE_FAMILY, which runs nothing).
 enum class WaveBlockedKernel : uint32_t {
@@ -64,9 +66,11 @@ enum class WaveBlockedKernel : uint32_t {
   // other device that has the 21168 bytes of compute shared memory the tiles take, else registerStrips.
   automatic = 0,
   // Each invocation advances a strip of 16 x 64 cells in registers, loading it once with a halo of 5
-  // cells on each side. Made for CPU devices: on lavapipe it runs at 1.1-1.7 times the bare stencil at
-  // 4 steps a dispatch, and its pipeline takes 185-245 ms to create. On a GPU its windows (several
+  // cells on each side. Made for CPU devices: on lavapipe it runs at 0.9-1.8 times the bare stencil at
+  // 4 steps a dispatch from 512^2 up, and its pipeline takes 56-77 ms to create. On a GPU its windows (several
   // hundred floats an invocation) spill: for NAVI21 it takes all 256 VGPRs and 1446 scratch accesses.
+  // Its arithmetic loses `precise` in spirv-opt's loop unrolling (SPIRV-Tools 2023.1 drops decorations
+  // from unrolled copies), after which spirv-opt fuses some multiplies into adds (GLSL.std.450 Fma).
   registerStrips = 1,
   // Each 16 x 16 workgroup advances a 32 x 32 tile in shared memory (21168 bytes), loaded with a halo
   // of up to 5 cells: the usual GPU form, 17 VGPRs and no scratch for NAVI21 (as the one-step pass),
@@ -121,15 +125,16 @@ struct WaveSimDesc {
   uint32_t framesInFlight = 2;
 
   // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): currently 1 on every
-  // device: on lavapipe the register strips are slow to create (185-245 ms, against about 13 ms for all
-  // of the one-step path's pipelines), which an engine should choose to pay, and the tiles are slow to
+  // device: on lavapipe the register strips are slow to create (56-77 ms, against 11-13 ms for all of
+  // the one-step path's pipelines), which an engine should choose to pay, and the tiles are slow to
   // run; GPUs are unmeasured. 1: one dispatch per step (two height images).
   // 2..4: the blocked step (blockedKernel) advances the grid that many steps a dispatch and writes it to
   // a second pair of height images (two more R32F images, 8 bytes per cell; the pair stateImages()
-  // names alternates). With the register strips on lavapipe that is about 1.1-1.7 times the bare stencil's
-  // cells per second at 4 steps a dispatch from 512^2 up (1.5-2.2 at 128^2; glint-bench), about what
-  // the one-step path reaches (1.2-1.4); a strip dispatch costs the same for any step count up to this
-  // limit, so 4 pays best there. GPUs are unmeasured.
+  // names alternates). With the register strips on lavapipe that is about 0.9-1.8 times the bare
+  // stencil's cells per second at 4 steps a dispatch from 512^2 up (1.5-2.2 at 128^2; glint-bench),
+  // about what the one-step path reaches (1.2-1.4); a strip dispatch costs the same for any step count
+  // up to this limit, so 4 pays best there. One dispatch a frame also keeps a small grid's frame short
+  // on lavapipe, where each dispatch after a long draw starts cold. GPUs are unmeasured.
   // Every boundary mode, obstacles, damping and disturbances work either way, and the results are the
   // same bit for bit (tests/test_wave_blocking.cpp: tolerance 0): each cell is computed by the same
   // operations in the same order, and cells beyond an edge are supplied by the edge rule (periodic: the
