@@ -68,17 +68,43 @@ CellRect footprintCells(const WaveFootprint& f, uint32_t width, uint32_t height)
   return r;
 }
 
+FootprintCopies periodicCopies(const WaveFootprint& f, uint32_t width, uint32_t height, const WaveEdges& edges) {
+  FootprintCopies copies;
+  copies.footprints[copies.count++] = f;
+  const bool periodicX = edges.xMin == WaveBoundary::periodic, periodicY = edges.yMin == WaveBoundary::periodic;
+  const float shifts[] = {0.0f, -1.0f, 1.0f};
+  for (float sy : shifts) {
+    if (sy != 0.0f && !periodicY) continue;
+    for (float sx : shifts) {
+      if ((sx != 0.0f && !periodicX) || (sx == 0.0f && sy == 0.0f)) continue;
+      WaveFootprint copy = f;
+      copy.x = f.x + sx * float(width);
+      copy.y = f.y + sy * float(height);
+      if (!footprintCells(copy, width, height).empty()) copies.footprints[copies.count++] = copy;
+    }
+  }
+  return copies;
+}
+
+uint32_t maxPeriodicCopies(const WaveEdges& edges) {
+  return (edges.xMin == WaveBoundary::periodic ? 3u : 1u) * (edges.yMin == WaveBoundary::periodic ? 3u : 1u);
+}
+
 WaveFootprint dropFootprint(const WaveDrop& drop) {
   return ellipse(drop.x, drop.y, 0.0f, drop.radius, drop.radius, drop.amplitude);
 }
 
-WaveFootprint bodyFootprint(const WaveBody& body, float sign, uint32_t width, uint32_t height) {
+WaveFootprint bodyFootprint(const WaveBody& body, float sign, uint32_t width, uint32_t height, const WaveEdges& edges) {
   WaveFootprint f = ellipse(body.x, body.y, body.heading, body.halfLength, body.halfWidth, 1.0f);
-  // The sum over the grid's cells of the unit profile, as the GPU will evaluate it.
+  // The sum over the grid's cells of the unit profile, as the GPU will evaluate it, copies included.
   double sum = 0;
-  const CellRect cells = footprintCells(f, width, height);
-  for (int32_t y = cells.y0; y < cells.y1; ++y)
-    for (int32_t x = cells.x0; x < cells.x1; ++x) sum += footprintValue(f, float(x) + 0.5f, float(y) + 0.5f);
+  const FootprintCopies copies = periodicCopies(f, width, height, edges);
+  for (uint32_t i = 0; i < copies.count; ++i) {
+    const WaveFootprint& copy = copies.footprints[i];
+    const CellRect cells = footprintCells(copy, width, height);
+    for (int32_t y = cells.y0; y < cells.y1; ++y)
+      for (int32_t x = cells.x0; x < cells.x1; ++x) sum += footprintValue(copy, float(x) + 0.5f, float(y) + 0.5f);
+  }
   const double volume = double(body.depth) * std::numbers::pi * double(body.halfLength) * double(body.halfWidth) / 3.0;
   f.scale = sum > 0 ? float(sign * volume / sum) : 0.0f;
   return f;
@@ -141,16 +167,21 @@ void WaveReference::addDisplacement(std::span<const float> delta) {
 
 std::vector<WaveFootprint> WaveReference::pendingFootprints() const {
   std::vector<WaveFootprint> footprints;
-  for (const WaveDrop& drop : drops_) footprints.push_back(dropFootprint(drop));
   const uint32_t w = parameters_.width, h = parameters_.height;
+  const WaveEdges& edges = parameters_.edges;
+  auto add = [&](const WaveFootprint& f) {
+    const FootprintCopies copies = periodicCopies(f, w, h, edges);
+    footprints.insert(footprints.end(), copies.footprints.begin(), copies.footprints.begin() + copies.count);
+  };
+  for (const WaveDrop& drop : drops_) add(dropFootprint(drop));
   for (const Body& body : bodies_) {
-    if (body.lifted) footprints.push_back(bodyFootprint(*body.lifted, +1.0f, w, h));
+    if (body.lifted) add(bodyFootprint(*body.lifted, +1.0f, w, h, edges));
     if (!body.pending) continue;
     if (!body.applied) {
-      footprints.push_back(bodyFootprint(*body.pending, -1.0f, w, h));
+      add(bodyFootprint(*body.pending, -1.0f, w, h, edges));
     } else if (!samePose(*body.applied, *body.pending)) {
-      footprints.push_back(bodyFootprint(*body.applied, +1.0f, w, h));
-      footprints.push_back(bodyFootprint(*body.pending, -1.0f, w, h));
+      add(bodyFootprint(*body.applied, +1.0f, w, h, edges));
+      add(bodyFootprint(*body.pending, -1.0f, w, h, edges));
     }
   }
   return footprints;

@@ -467,7 +467,8 @@ Status WaveSim::State::createResources() {
   if (!buffer) return buffer.status();
   counterReadback = buffer.value();
   std::memset(counterReadback.mapped, 0, counterReadback.size);
-  footprintCapacity = desc.maxDropsPerFrame + 2 * desc.maxBodies;
+  // Each footprint lands with its copies across periodic seams (reference::periodicCopies).
+  footprintCapacity = (desc.maxDropsPerFrame + 2 * desc.maxBodies) * reference::maxPeriodicCopies(desc.edges);
   const VkDeviceSize footprintBytes =
       VkDeviceSize(std::max(footprintCapacity, 1u)) * sizeof(gpu::WaveFootprintData) * desc.framesInFlight;
   buffer = detail::createBuffer(c, footprintBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, detail::MemoryUse::hostVisible,
@@ -756,30 +757,34 @@ WaveSim::State::Landing WaveSim::State::disturbances(VkCommandBuffer cmd, uint32
   auto* ring = static_cast<gpu::WaveFootprintData*>(footprints.mapped) + size_t(footprintCapacity) * slot;
   uint32_t count = 0;
   reference::CellRect rect{int32_t(w), int32_t(h), 0, 0};
-  auto add = [&](const reference::WaveFootprint& f) {
-    ring[count++] = toGpu(f);
-    const reference::CellRect cellsTouched = reference::footprintCells(f, w, h);
-    if (cellsTouched.empty()) return;
-    rect.x0 = std::min(rect.x0, cellsTouched.x0);
-    rect.y0 = std::min(rect.y0, cellsTouched.y0);
-    rect.x1 = std::max(rect.x1, cellsTouched.x1);
-    rect.y1 = std::max(rect.y1, cellsTouched.y1);
+  auto add = [&](const reference::WaveFootprint& footprint) {
+    const reference::FootprintCopies copies = reference::periodicCopies(footprint, w, h, desc.edges);
+    for (uint32_t i = 0; i < copies.count; ++i) {
+      const reference::WaveFootprint& f = copies.footprints[i];
+      ring[count++] = toGpu(f);
+      const reference::CellRect cellsTouched = reference::footprintCells(f, w, h);
+      if (cellsTouched.empty()) continue;
+      rect.x0 = std::min(rect.x0, cellsTouched.x0);
+      rect.y0 = std::min(rect.y0, cellsTouched.y0);
+      rect.x1 = std::max(rect.x1, cellsTouched.x1);
+      rect.y1 = std::max(rect.y1, cellsTouched.y1);
+    }
   };
   for (const WaveDrop& drop : drops) add(reference::dropFootprint(drop));
   drops.clear();
   // The same order as reference::WaveReference::pendingFootprints, so the sums round the same way.
   for (Body& body : bodies) {
     if (body.lift) {
-      add(reference::bodyFootprint(body.applied, +1.0f, w, h));
+      add(reference::bodyFootprint(body.applied, +1.0f, w, h, desc.edges));
       body.lift = false;
       body.placed = false;
     }
     if (!body.present || !body.hasPending) continue;
     if (!body.placed) {
-      add(reference::bodyFootprint(body.pending, -1.0f, w, h));
+      add(reference::bodyFootprint(body.pending, -1.0f, w, h, desc.edges));
     } else if (!samePose(body.applied, body.pending)) {
-      add(reference::bodyFootprint(body.applied, +1.0f, w, h));
-      add(reference::bodyFootprint(body.pending, -1.0f, w, h));
+      add(reference::bodyFootprint(body.applied, +1.0f, w, h, desc.edges));
+      add(reference::bodyFootprint(body.pending, -1.0f, w, h, desc.edges));
     }
     body.applied = body.pending;
     body.placed = true;

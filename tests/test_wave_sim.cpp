@@ -225,3 +225,71 @@ TEST_CASE("an obstacle mask copied from an engine image acts as one set from hos
   CHECK(test::maxAbs(cpu.heights()) > 0.01);
   detail::destroy(c, image.value());
 }
+
+// A periodic grid has no edge: a drop and a boat that cross the seams must land on both sides and make
+// the same waves as the same disturbances away from the seams, shifted. Grid A gets them across both
+// seams (the drop over the corner, the boat over the x seam, moving), grid B the same moved by
+// (+30, -19) cells, into the middle; A must equal B shifted back, on the GPU and in the reference.
+TEST_CASE("drops and bodies across a periodic seam land on both sides, as anywhere else", "[wave]") {
+  test::GpuTest gpu;
+  constexpr uint32_t kWidth = 64, kHeight = 40;
+  constexpr int32_t kShiftX = 30, kShiftY = -19;
+  WaveSimDesc desc;
+  desc.width = kWidth;
+  desc.height = kHeight;
+  desc.courantSquared = 0.3f;
+  desc.stepRate = 60.0f;
+  desc.edges = WaveEdges::all(WaveBoundary::periodic);
+  auto wrapped = [](float v, float size) { return v >= size ? v - size : (v < 0.0f ? v + size : v); };
+  struct Grid {
+    WaveSim sim;
+    reference::WaveReference cpu;
+  };
+  std::vector<Grid> grids;
+  for (int g = 0; g < 2; ++g) {
+    Result<WaveSim> created = WaveSim::create(test::context(), desc);
+    GLINT_REQUIRE_OK(created);
+    reference::WaveReference cpu(test::referenceParameters(created.value(), desc));
+    grids.push_back({std::move(created.value()), std::move(cpu)});
+  }
+  for (uint32_t frame = 0; frame < 6; ++frame) {
+    for (int g = 0; g < 2; ++g) {
+      const float dx = g == 0 ? 0.0f : float(kShiftX), dy = g == 0 ? 0.0f : float(kShiftY);
+      Grid& grid = grids[size_t(g)];
+      if (frame == 0) {
+        const WaveDrop drop{wrapped(1.5f + dx, kWidth), wrapped(38.5f + dy, kHeight), 5.0f, -0.2f};
+        GLINT_REQUIRE_OK(grid.sim.addDrop(drop));
+        grid.cpu.addDrop(drop);
+      }
+      const WaveBody boat{wrapped(60.0f + 0.9f * float(frame) + dx, kWidth), wrapped(25.0f + dy, kHeight), 0.3f, 6.0f,
+                          2.5f, 0.1f};
+      GLINT_REQUIRE_OK(grid.sim.setBody(0, boat));
+      grid.cpu.setBody(0, boat);
+      GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { grid.sim.recordSteps(cmd, 10); }));
+      grid.cpu.applyDisturbances();
+      grid.cpu.step(10);
+    }
+  }
+  const test::HeightField a = test::readState(grids[0].sim), b = test::readState(grids[1].sim);
+  const std::vector<float> &cpuA = grids[0].cpu.heights(), &cpuB = grids[1].cpu.heights();
+  double gpuDifference = 0, cpuDifference = 0, gpuVsCpu = 0;
+  for (uint32_t y = 0; y < kHeight; ++y) {
+    for (uint32_t x = 0; x < kWidth; ++x) {
+      const size_t i = size_t(y) * kWidth + x;
+      const size_t j = size_t((int32_t(y) + kShiftY + int32_t(kHeight)) % int32_t(kHeight)) * kWidth +
+                       size_t((int32_t(x) + kShiftX) % int32_t(kWidth));
+      gpuDifference = std::max(gpuDifference, double(std::abs(a.current[i] - b.current[j])));
+      cpuDifference = std::max(cpuDifference, double(std::abs(cpuA[i] - cpuB[j])));
+      gpuVsCpu = std::max(gpuVsCpu, double(std::abs(a.current[i] - cpuA[i])));
+    }
+  }
+  const double scale = test::maxAbs(cpuB);
+  std::printf("periodic seams: max |A - B shifted| = %.3g (GPU), %.3g (reference), max |GPU - reference| = %.3g; "
+              "max |h| = %.3g\n", gpuDifference, cpuDifference, gpuVsCpu, scale);
+  REQUIRE(scale > 1e-3);  // the disturbances made waves
+  CHECK(gpuDifference <= kTolerance * scale);
+  CHECK(cpuDifference <= kTolerance * scale);
+  CHECK(gpuVsCpu <= kTolerance * scale);
+  // The boat's displaced volume is all there: both grids hold the same total.
+  CHECK(std::abs(test::sum(a.current) - test::sum(b.current)) <= 1e-4 * std::abs(test::sum(b.current)) + 1e-6);
+}

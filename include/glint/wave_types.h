@@ -22,6 +22,7 @@ enum class WaveBoundary : uint32_t {
   // Waves reflect inverted.
   fixed = 1,
   // The opposite edge's cells are the neighbours: tiling water. Must be set on both edges of an axis.
+  // A drop or a body across the seam lands on both sides (reference::periodicCopies).
   periodic = 2,
   // Mur's first-order absorbing condition: an outgoing wave at normal incidence leaves the grid.
   // The edge cell follows h_edge_new = h_in + ((C - 1) / (C + 1)) (h_in_new - h_edge) with C = sqrt(k)
@@ -62,7 +63,8 @@ struct WaveDrop {
 // pose changes, the water gets the old footprint's volume back and loses the new footprint's; removing
 // it gives the last footprint's volume back. So a move conserves the total exactly while both
 // footprints lie in open water (a footprint cut by the grid's edge is rescaled to the part inside; one
-// cut by obstacles is not), and a body leaves the total as it found it.
+// across a periodic seam lands whole, on both sides; one cut by obstacles is not rescaled), and a body
+// leaves the total as it found it.
 // The footprint's profile is depth * (1 - u^2)^2 with u the elliptical radius (u = 1 on the outline).
 struct WaveBody {
   float x = 0;           // centre, in cells

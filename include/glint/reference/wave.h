@@ -21,6 +21,7 @@
 
 #include <glint/wave_types.h>
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -72,10 +73,24 @@ struct CellRect {
 };
 CellRect footprintCells(const WaveFootprint& footprint, uint32_t width, uint32_t height);
 
+// The footprints that land for f on a width x height grid with these edges: f itself, then, along each
+// periodic axis, its copies one grid size to either side whose cells reach into the grid, so that a
+// drop or a body across a periodic seam comes in on the far side too. Exact for a footprint up to a
+// grid size across (its centre lies in the grid); a wider one lands no further than one grid size from
+// its centre. WaveSim and WaveReference land every footprint through this.
+struct FootprintCopies {
+  std::array<WaveFootprint, 9> footprints;
+  uint32_t count = 0;
+};
+FootprintCopies periodicCopies(const WaveFootprint& f, uint32_t width, uint32_t height, const WaveEdges& edges);
+// At most this many footprints land for one (9 with both axes periodic).
+uint32_t maxPeriodicCopies(const WaveEdges& edges);
+
 WaveFootprint dropFootprint(const WaveDrop& drop);
-// A body's footprint scaled so that its cells inside the grid hold exactly the body's displaced
-// volume depth * pi * halfLength * halfWidth / 3, times `sign` (+1: given back, -1: taken away).
-WaveFootprint bodyFootprint(const WaveBody& body, float sign, uint32_t width, uint32_t height);
+// A body's footprint scaled so that the cells it lands on (periodicCopies included) hold exactly the
+// body's displaced volume depth * pi * halfLength * halfWidth / 3, times `sign` (+1: given back, -1:
+// taken away).
+WaveFootprint bodyFootprint(const WaveBody& body, float sign, uint32_t width, uint32_t height, const WaveEdges& edges);
 
 // What the GPU publishes per cell (see glint/wave_sim.h): the height, its central-difference slopes
 // in height units per cell along x and y (neighbours beyond an edge per WaveBoundary: periodic wraps,
