@@ -129,6 +129,12 @@ Status checkSupport(const detail::VulkanFunctions& vk, VkPhysicalDevice physical
   if (!features.features.shaderStorageImageExtendedFormats)
     return missing(std::string("physical device '") + properties.deviceName +
                    "' lacks shaderStorageImageExtendedFormats");
+  const uint32_t invocations = properties.limits.maxComputeWorkGroupInvocations;
+  const uint32_t needed = deviceRequirements().minComputeWorkGroupInvocations;
+  if (invocations < needed)
+    return missing(std::string("physical device '") + properties.deviceName + "' has maxComputeWorkGroupInvocations = " +
+                   std::to_string(invocations) + ": glint's compute passes need " + std::to_string(needed) +
+                   " (16 x 16 workgroups)");
 
   uint32_t familyCount = 0;
   vk.vkGetPhysicalDeviceQueueFamilyProperties(physicalDevice, &familyCount, nullptr);

@@ -78,12 +78,36 @@ TEST_CASE("context creation names the field that is wrong", "[context][errors]")
   expectError(desc, ErrorCode::missingFeature, "shaderStorageImageExtendedFormats");
 }
 
+namespace {
+
+// The real loader's entry point with vkGetPhysicalDeviceProperties replaced by one that reports at most
+// gLimitedInvocations invocations per compute workgroup: a device below glint's limit, on lavapipe.
+PFN_vkGetInstanceProcAddr gRealGetInstanceProcAddr = nullptr;
+PFN_vkGetPhysicalDeviceProperties gRealGetProperties = nullptr;
+uint32_t gLimitedInvocations = 0;
+
+VKAPI_ATTR void VKAPI_CALL limitedProperties(VkPhysicalDevice physicalDevice, VkPhysicalDeviceProperties* properties) {
+  gRealGetProperties(physicalDevice, properties);
+  properties->limits.maxComputeWorkGroupInvocations = gLimitedInvocations;
+}
+
+VKAPI_ATTR PFN_vkVoidFunction VKAPI_CALL limitedGetInstanceProcAddr(VkInstance instance, const char* name) {
+  if (std::strcmp(name, "vkGetPhysicalDeviceProperties") == 0) {
+    gRealGetProperties = reinterpret_cast<PFN_vkGetPhysicalDeviceProperties>(gRealGetInstanceProcAddr(instance, name));
+    return reinterpret_cast<PFN_vkVoidFunction>(&limitedProperties);
+  }
+  return gRealGetInstanceProcAddr(instance, name);
+}
+
+}  // namespace
+
 TEST_CASE("the requirements query lists what glint needs", "[context]") {
   const DeviceRequirements requirements = deviceRequirements();
   CHECK(requirements.apiVersion >= VK_API_VERSION_1_3);
   CHECK(requirements.features13.synchronization2 == VK_TRUE);
   CHECK(requirements.features13.maintenance4 == VK_TRUE);
   CHECK(requirements.features.shaderStorageImageExtendedFormats == VK_TRUE);
+  CHECK(requirements.minComputeWorkGroupInvocations == 256);
   test::GpuTest gpu;
   HeadlessDevice& device = test::device();
   CHECK(checkPhysicalDevice(device.instance(), device.physicalDevice(), device.queueFamilyIndex(),
@@ -93,6 +117,20 @@ TEST_CASE("the requirements query lists what glint needs", "[context]") {
       checkPhysicalDevice(device.instance(), device.physicalDevice(), 42, device.getInstanceProcAddr());
   CHECK(wrongFamily.code() == ErrorCode::invalidArgument);
   CHECK(wrongFamily.message().find("42") != std::string::npos);
+
+  // The same device reporting Vulkan's minimum of 128 invocations: refused, naming the limit and both
+  // numbers; at exactly 256 it passes.
+  gRealGetInstanceProcAddr = device.getInstanceProcAddr();
+  gLimitedInvocations = 128;
+  const Status limited = checkPhysicalDevice(device.instance(), device.physicalDevice(), device.queueFamilyIndex(),
+                                             &limitedGetInstanceProcAddr);
+  CHECK(limited.code() == ErrorCode::missingFeature);
+  CHECK(limited.message().find("maxComputeWorkGroupInvocations = 128") != std::string::npos);
+  CHECK(limited.message().find("256") != std::string::npos);
+  gLimitedInvocations = 256;
+  CHECK(checkPhysicalDevice(device.instance(), device.physicalDevice(), device.queueFamilyIndex(),
+                            &limitedGetInstanceProcAddr)
+            .ok());
 }
 
 TEST_CASE("a device selector that matches nothing is an error that lists the devices", "[context][errors]") {

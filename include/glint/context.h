@@ -34,6 +34,9 @@ struct DeviceRequirements {
   // Vulkan 1.3 features: synchronization2 (every barrier glint records is a sync2 barrier) and
   // maintenance4 (glint's compute shaders declare their workgroup size with LocalSizeId).
   VkPhysicalDeviceVulkan13Features features13{VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES};
+  // A limit: VkPhysicalDeviceLimits::maxComputeWorkGroupInvocations of at least this many (glint's
+  // compute passes run 16 x 16 workgroups; Vulkan guarantees only 128).
+  uint32_t minComputeWorkGroupInvocations = 256;
   // Device extensions: none today. The pointer stays valid for the life of the program.
   uint32_t extensionCount = 0;
   const char* const* extensions = nullptr;
