@@ -426,14 +426,16 @@ TEST_CASE("record runs fixed steps from an accumulator, capped per frame", "[wav
   Result<WaveSim> created = WaveSim::create(context.value(), desc);
   GLINT_REQUIRE_OK(created);
   WaveSim& sim = created.value();
+  // One submit per frame, each complete before the next record: the frames-in-flight rule.
   std::vector<uint32_t> steps;
-  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) {
-    for (int i = 0; i < 60; ++i) steps.push_back(sim.record(cmd, 1.0 / 60.0));       // one each
-    for (int i = 0; i < 12; ++i) steps.push_back(sim.record(cmd, 1.0 / 144.0));      // 144 Hz display
-    steps.push_back(sim.record(cmd, 0.5));                                            // a hitch: capped
-    steps.push_back(sim.record(cmd, -1.0));                                           // clamped to 0
-    steps.push_back(sim.record(cmd, std::numeric_limits<double>::infinity()));        // clamped to 0
-  }));
+  auto frame = [&](double seconds) {
+    GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { steps.push_back(sim.record(cmd, seconds)); }));
+  };
+  for (int i = 0; i < 60; ++i) frame(1.0 / 60.0);   // one each
+  for (int i = 0; i < 12; ++i) frame(1.0 / 144.0);  // 144 Hz display
+  frame(0.5);                                       // a hitch: capped
+  frame(-1.0);                                      // clamped to 0
+  frame(std::numeric_limits<double>::infinity());   // clamped to 0
   uint32_t total = 0;
   for (int i = 0; i < 60; ++i) total += steps[i];
   CHECK(total == 60);
