@@ -290,7 +290,7 @@ bool samePose(const WaveBody& a, const WaveBody& b) {
 }
 
 gpu::WaveFootprintData toGpu(const reference::WaveFootprint& f) {
-  // The last field bounds the footprint for the blocked step (a cell of margin beyond the box).
+  // reach: the footprint's box plus a cell of margin, beyond which footprintValue (wave_common.glsl) is 0.
   return {f.x, f.y, f.cosHeading, f.sinHeading, f.inverseRadiusX, f.inverseRadiusY, f.scale,
           std::max(f.extentX, f.extentY) + 1.0f};
 }

@@ -112,7 +112,7 @@ struct WaveFootprintData {
   float inverseRadiusX;
   float inverseRadiusY;
   float scale;
-  float unused;
+  float reach;  // the half size of the footprint's bounding box plus a cell: beyond it the value is 0
 };
 
 // The test probe of shaders/include/glint/water_surface.glsl (test_water_surface_probe.comp).

@@ -133,9 +133,8 @@ bool isMurCell(ivec2 p) {
 float footprintValue(WaveFootprintData f, vec2 centre) {
   precise float dx = centre.x - f.x;
   precise float dy = centre.y - f.y;
-  // f.unused holds the half size of the footprint's bounding box plus a cell: beyond it the value is 0.
-  const float reachX = abs(dx), reachY = abs(dy);
-  const bool inBox = !(reachX > f.unused || reachY > f.unused);
+  const float offsetX = abs(dx), offsetY = abs(dy);
+  const bool inBox = !(offsetX > f.reach || offsetY > f.reach);
   precise float u = (f.cosHeading * dx + f.sinHeading * dy) * f.inverseRadiusX;
   precise float w = (f.cosHeading * dy - f.sinHeading * dx) * f.inverseRadiusY;
   precise float q = u * u + w * w;

@@ -228,8 +228,8 @@ class WaveSim {
 
   // One frame: adds frameSeconds to the accumulator and records as many fixed steps as it holds, at
   // most maxStepsPerFrame (see the header comment for everything it records). A negative or
-  // non-finite frameSeconds counts as 0. Returns the number of steps recorded (possibly 0: the
-  // disturbances and the publish still happen).
+  // non-finite frameSeconds counts as 0. Returns the number of steps recorded (possibly 0: queued
+  // disturbances still land, and the surface is published when they changed anything).
   uint32_t record(VkCommandBuffer cmd, double frameSeconds, const WaveTimestamps* timestamps = nullptr);
   // One frame of exactly `steps` steps, for tools and tests: no accumulator, no cap (a long run is
   // best split over several command buffers). Same per-frame slot rule as record().
