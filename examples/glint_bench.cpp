@@ -663,6 +663,8 @@ int main(int argc, char** argv) {
     // steps per second and 60 frames per second, published, then the pond drawn.
     double frameSim = 0, framePublish = 0, frameDraw = 0;
     uint32_t timedFrames = 0;
+    // What the pond's WaveSim runs (pond::PondSimulation::substepsFor: 0 asks for 2 on a CPU device).
+    const uint32_t pondSubsteps = pond::PondSimulation::substepsFor(gpu.context(), substeps);
     if (timeWater) {
       std::printf("pond frame 1280 x 720, 128 x 128 seed grid: %u frames ...\n", frames);
       std::fflush(stdout);
@@ -851,8 +853,9 @@ int main(int argc, char** argv) {
     std::printf("\ntimestamp cost: %.3f ms between two back-to-back timestamps (each interval below carries one)\n",
                 timestampOverheadMs);
     std::printf("1280 x 720 pond frame, 128 x 128 seed grid, median of %u frames: simulation %.3f ms + publish %.3f ms "
-                "= %.3f ms of %.2f ms (%.2f%%), each stage with one timestamp's cost\n",
-                timedFrames, frameSim, framePublish, frameWater, frameTotal, 100.0 * frameShare);
+                "= %.3f ms of %.2f ms (%.2f%%), each stage with one timestamp's cost (the pond asks for "
+                "substepsPerDispatch = %u)\n",
+                timedFrames, frameSim, framePublish, frameWater, frameTotal, 100.0 * frameShare, pondSubsteps);
     std::printf("seed configuration (the pond's simulation alone, %u frames a batch, timestamp cost removed): %.3f ms a frame, "
                 "%.2f%% of the pond frame  [target <= 0.5 ms, < 5%%]\n",
                 kSeedBatch, seedMs, 100.0 * seedShare);
@@ -889,9 +892,10 @@ int main(int argc, char** argv) {
       std::fprintf(file,
                    "  \"frame\": {\"grid\": 128, \"width\": 1280, \"height\": 720, \"frames\": %u, \"simulation_ms\": %.6g, "
                    "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g, "
-                   "\"seed_batch\": %u, \"seed_ms_per_frame\": %.6g, \"seed_share\": %.6g},\n",
+                   "\"seed_batch\": %u, \"seed_ms_per_frame\": %.6g, \"seed_share\": %.6g, "
+                   "\"pond_substeps_per_dispatch\": %u},\n",
                    timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare, kSeedBatch, seedMs,
-                   seedShare);
+                   seedShare, pondSubsteps);
       std::fprintf(file,
                    "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g, "
                    "\"create_ms\": %.6g, \"bytes\": %llu},\n",

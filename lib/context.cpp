@@ -226,4 +226,6 @@ VkPhysicalDevice Context::physicalDevice() const { return state_->physicalDevice
 uint32_t Context::queueFamilyIndex() const { return state_->queueFamilyIndex; }
 const VkPhysicalDeviceLimits& Context::limits() const { return state_->properties.limits; }
 
+const VkPhysicalDeviceProperties& Context::properties() const { return state_->properties; }
+
 }  // namespace glint

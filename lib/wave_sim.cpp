@@ -6,6 +6,8 @@
 #include <glint_shaders/wave_publish_comp.spv.h>
 #include <glint_shaders/wave_step_blocked_comp.spv.h>
 #include <glint_shaders/wave_step_blocked_no_absorbing_comp.spv.h>
+#include <glint_shaders/wave_step_blocked_two_levels_comp.spv.h>
+#include <glint_shaders/wave_step_blocked_two_levels_no_absorbing_comp.spv.h>
 #include <glint_shaders/wave_step_comp.spv.h>
 #include <glint_shaders/wave_step_no_absorbing_comp.spv.h>
 #include <glint_shaders/wave_step_tiled_comp.spv.h>
@@ -540,14 +542,19 @@ Status WaveSim::State::createPipelines() {
     if (derived.blockedKernel == WaveBlockedKernel::registerStrips) {
       // A workgroup is one row of strips: one lavapipe subgroup (8 lanes) on a CPU device, where more
       // strips per workgroup would only leave small grids with fewer workgroups than threads; two
-      // 32-wide waves elsewhere (unmeasured). The build without Mur's edge code when no edge is absorbing.
+      // 32-wide waves elsewhere (unmeasured). The build without Mur's edge code when no edge is absorbing,
+      // and for at most 2 steps a dispatch the two-level build (a 3-cell halo, about half the code).
       blockGroup = context->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 64;
       kernel.groupX = blockGroup;
       kernel.groupY = 1;
       kernel.blockLevels = int32_t(derived.substeps);
-      blockedShader = anyEdge(WaveBoundary::absorbing)
-                          ? std::span<const uint32_t>(spirv::wave_step_blocked_comp)
-                          : std::span<const uint32_t>(spirv::wave_step_blocked_no_absorbing_comp);
+      const bool absorbing = anyEdge(WaveBoundary::absorbing);
+      if (derived.substeps == 2)
+        blockedShader = absorbing ? std::span<const uint32_t>(spirv::wave_step_blocked_two_levels_comp)
+                                  : std::span<const uint32_t>(spirv::wave_step_blocked_two_levels_no_absorbing_comp);
+      else
+        blockedShader = absorbing ? std::span<const uint32_t>(spirv::wave_step_blocked_comp)
+                                  : std::span<const uint32_t>(spirv::wave_step_blocked_no_absorbing_comp);
     }
     if (Status s = build("WaveSim blocked step", blockedShader, blockedBindings, sizeof(gpu::WaveStepConstants),
                          kernel, blocked);

@@ -1,5 +1,7 @@
-// The body of wave_step_blocked.comp and wave_step_blocked_no_absorbing.comp (GLINT_WAVE_NO_ABSORBING: no
-// edge is absorbing, so the SPIR-V holds none of Mur's edge code; see kAbsXMin).
+// The body of wave_step_blocked*.comp. GLINT_WAVE_NO_ABSORBING: no edge is absorbing, so the SPIR-V holds
+// none of Mur's edge code (see kAbsXMin). GLINT_WAVE_BLOCK_TWO_LEVELS: at most 2 steps a dispatch, so
+// the halo is 3 cells instead of kWaveMaxSubsteps + 1 and there are two levels: about half the code to
+// create, and fewer cells to load a row.
 #ifndef GLINT_WAVE_STEP_BLOCKED_GLSL
 #define GLINT_WAVE_STEP_BLOCKED_GLSL
 
@@ -54,7 +56,13 @@ WaveStepConstants pc;  // = pushed, read once at the top of main (shader_interfa
 
 const int kStrip = int(kWaveBlockStrip);
 const int kRows = int(kWaveBlockRows);
+#ifdef GLINT_WAVE_BLOCK_TWO_LEVELS
+const int kMax = 2;
+#else
 const int kMax = int(kWaveMaxSubsteps);
+#endif
+// Levels 3 and 4 as array indices that stay in range in the two-level build (where pick never takes them).
+const int kLevel3 = kMax >= 3 ? 3 : kMax, kLevel4 = kMax >= 4 ? 4 : kMax;
 // The levels this pipeline computes: WaveSimDesc::substepsPerDispatch. Every row computes them all
 // whatever pc.substeps is (branching on it would not save the work on lavapipe, see pick), so a
 // dispatch costs the same for any step count up to this; lavapipe folds the levels above it away.
@@ -234,8 +242,10 @@ void main() {
 
     advanceLevel(1, r, gx0, useFactors);
     if (kLevels >= 2) advanceLevel(2, r, gx0, useFactors);
+#ifndef GLINT_WAVE_BLOCK_TWO_LEVELS
     if (kLevels >= 3) advanceLevel(3, r, gx0, useFactors);
     if (kLevels >= 4) advanceLevel(4, r, gx0, useFactors);
+#endif
 
     // Level `substeps`'s middle row is finished (the slopes need the row after it). Every level is
     // computed whatever `substeps` is (a branch would not save the work on lavapipe, see pick); the
@@ -245,9 +255,11 @@ void main() {
       // Row ro at that level, with a column beyond the strip on each side for the slopes, and h_prev.
       float done[kLoaded], donePrev[kLoaded];
       [[unroll]] for (int c = kHalo - 1; c <= kHalo + kStrip; ++c)
-        done[c] = pick(substeps, heights[1][1][c], heights[2][1][c], heights[3][1][c], heights[4][1][c]);
+        done[c] = pick(substeps, heights[1][1][c], heights[2][1][c], heights[kLevel3][1][c],
+                       heights[kLevel4][1][c]);
       [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c)
-        donePrev[c] = pick(substeps, heights[0][0][c], heights[1][0][c], heights[2][0][c], heights[3][0][c]);
+        donePrev[c] = pick(substeps, heights[0][0][c], heights[1][0][c], heights[2][0][c],
+                           heights[kLevel3][0][c]);
       [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c) {
         const int gx = gx0 + c;
         if (gx < kWidth) {
@@ -265,8 +277,10 @@ void main() {
             const float hc = clean(done[c]);
             float left = clean(done[c - 1]);
             float right = clean(done[c + 1]);
-            float down = clean(pick(substeps, heights[1][0][c], heights[2][0][c], heights[3][0][c], heights[4][0][c]));
-            float up = clean(pick(substeps, heights[1][2][c], heights[2][2][c], heights[3][2][c], heights[4][2][c]));
+            float down = clean(pick(substeps, heights[1][0][c], heights[2][0][c], heights[kLevel3][0][c],
+                                    heights[kLevel4][0][c]));
+            float up = clean(pick(substeps, heights[1][2][c], heights[2][2][c], heights[kLevel3][2][c],
+                                  heights[kLevel4][2][c]));
             edgeRule(gx, ro, hc, left, right, down, up);
             imageStore(surface, ivec2(gx, ro), surfaceTexel(hc, left, right, down, up, clean(donePrev[c])));
           }

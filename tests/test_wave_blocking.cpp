@@ -166,12 +166,14 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
       {"everything, mixed", {WaveBoundary::sponge, WaveBoundary::absorbing, WaveBoundary::reflective, WaveBoundary::fixed}, true, true},
   };
   // Every set-up at the largest limit; the smaller limits (for the strips, the pipeline's level count is a
-  // specialization constant; for the tiles, they bring dispatches of 1 and 2 steps that do not publish)
-  // with the set-up that has every kind of edge. Each strip pipeline costs about 0.25 s to create on
-  // lavapipe, and several times that to compile on a machine whose shader cache is cold; a tile
-  // pipeline about 15 ms.
+  // specialization constant, and a limit of 2 has its own two-level builds; for the tiles, they bring
+  // dispatches of 1 and 2 steps that do not publish) with the set-up that has every kind of edge, and
+  // the strips' two-level build without Mur's edges with the periodic one. Each strip pipeline costs
+  // about 60 ms to create on lavapipe, and several times that to compile on a machine whose shader cache
+  // is cold; a tile pipeline about 15 ms.
   for (WaveBlockedKernel kernel : {WaveBlockedKernel::registerStrips, WaveBlockedKernel::sharedTiles}) {
     for (const Setup& setup : setups) compare(setup, 4, kernel);
     for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps, kernel);
   }
+  compare(setups[1], 2, WaveBlockedKernel::registerStrips);
 }

@@ -33,11 +33,16 @@ PondSimulation::PondSimulation(glint::Context& context, const PondSimulationDesc
   wave.framesInFlight = desc.framesInFlight;
   wave.maxDropsPerFrame = 64;
   wave.maxBodies = 1;
-  wave.substepsPerDispatch = desc.substepsPerDispatch;
+  wave.substepsPerDispatch = substepsFor(context, desc.substepsPerDispatch);
   sim_.emplace(orDie(glint::WaveSim::create(context, wave)));
   // The banks, the beach and the rocks that reach the surface are fixed cells.
   const std::vector<uint8_t> mask = obstacleMask(desc.gridSize, desc.gridSize);
   orDie(sim_->setObstacles(mask));
+}
+
+uint32_t PondSimulation::substepsFor(const glint::Context& context, uint32_t requested) {
+  if (requested != 0) return requested;
+  return context.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 2u : 0u;
 }
 
 glm::vec2 PondSimulation::toCells(glm::vec2 worldXZ) const {

@@ -23,12 +23,20 @@ struct PondSimulationDesc {
   float rainPerSecond = 5.0f;   // drops per second while it rains
   bool rain = true;
   bool boat = true;
-  uint32_t substepsPerDispatch = 0;  // WaveSimDesc::substepsPerDispatch (0: automatic)
+  // WaveSimDesc::substepsPerDispatch. 0: 2 on a CPU device, WaveSim's automatic choice elsewhere (see
+  // PondSimulation::substepsFor).
+  uint32_t substepsPerDispatch = 0;
 };
 
 class PondSimulation {
  public:
   PondSimulation(glint::Context& context, const PondSimulationDesc& desc);
+
+  // What the pond asks WaveSim for (PondSimulationDesc::substepsPerDispatch). On a CPU device such as
+  // lavapipe it asks for 2 steps a dispatch: the seed's two steps, the footprints and the publish in one
+  // dispatch a frame instead of four, each of which starts cold after lavapipe's long draw (README,
+  // Performance), for about 24 ms more at creation. A GPU keeps WaveSim's automatic choice.
+  static uint32_t substepsFor(const glint::Context& context, uint32_t requested);
 
   // Host side of a frame (rain, the boat's pose for `seconds`), then WaveSim::record. Returns the steps
   // recorded. Everything lands on the GPU; nothing is read back.

@@ -99,6 +99,8 @@ class Context {
   uint32_t queueFamilyIndex() const;
   // VkPhysicalDeviceLimits of the device, for sizes glint accepts (maxImageDimension2D, ...).
   const VkPhysicalDeviceLimits& limits() const;
+  // The device's VkPhysicalDeviceProperties (its type, name and limits), as glint's choices read them.
+  const VkPhysicalDeviceProperties& properties() const;
 
   // For glint's own objects.
   detail::ContextState& state() const { return *state_; }
