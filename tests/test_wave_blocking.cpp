@@ -26,6 +26,7 @@ struct Setup {
   bool everything = false;  // obstacles, drops and a body
   bool blend = false;       // and the blend image (which lands them in the disturbance pass; without
                             // it, the first blocked dispatch lands them)
+  uint32_t width = 161, height = 65;  // see compare
 };
 
 std::vector<uint8_t> rocks(uint32_t w, uint32_t h, uint32_t variant) {
@@ -71,8 +72,8 @@ void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
   // halo of the strips above, so those strips compute the edge cells too. For the tiles (32 x 32;
   // 161 = 5 x 32 + 1, 65 = 2 x 32 + 1) the last column and row start a tile: an absorbing edge cell
   // there needs its inward neighbour from the tile's halo, and the tile before computes it in its own.
-  desc.width = 161;
-  desc.height = 65;
+  desc.width = setup.width;
+  desc.height = setup.height;
   desc.courantSquared = 0.45f;
   desc.dampingPerSecond = 0.06f;
   desc.edges = setup.edges;
@@ -176,4 +177,21 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
     for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps, kernel);
   }
   compare(setups[1], 2, WaveBlockedKernel::registerStrips);
+}
+
+TEST_CASE("blocked steps equal one step per dispatch bit for bit on grids smaller than a strip or a tile", "[wave]") {
+  test::GpuTest gpu;
+  // Grids narrower than one strip (16) and one tile (32), and shorter than a strip's 64 rows or just
+  // past them, with the fewest cells an edge mode allows, and absorbing edges alone or meeting at a
+  // single corner (x min with y max).
+  using B = WaveBoundary;
+  const Setup setups[] = {
+      {"3 x 3, absorbing", WaveEdges::all(B::absorbing), false, false, 3, 3},
+      {"2 x 2, periodic", WaveEdges::all(B::periodic), false, false, 2, 2},
+      {"13 x 9, absorbing x min and y max", {B::absorbing, B::reflective, B::reflective, B::absorbing}, false, false, 13, 9},
+      {"40 x 70, fixed y min, absorbing y max", {B::reflective, B::sponge, B::fixed, B::absorbing}, false, false, 40, 70},
+  };
+  for (WaveBlockedKernel kernel : {WaveBlockedKernel::registerStrips, WaveBlockedKernel::sharedTiles})
+    for (const Setup& setup : setups) compare(setup, 4, kernel);
+  compare(setups[2], 2, WaveBlockedKernel::registerStrips);
 }
