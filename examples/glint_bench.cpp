@@ -185,7 +185,7 @@ class GpuClock {
   VkQueryPool pool_ = VK_NULL_HANDLE;
 };
 
-// The yardstick: REFERENCE.md section 3's bare step (examples/bench/bench_bare_step.comp).
+// The yardstick: a bare 5-point Verlet step, one step per dispatch (examples/bench/bench_bare_step.comp).
 class BareStep {
  public:
   BareStep(glint::HeadlessDevice& gpu, uint32_t size) : device_(gpu.device()), objects_(gpu.physicalDevice(), gpu.device()), size_(size) {

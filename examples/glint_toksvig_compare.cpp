@@ -1,5 +1,5 @@
 // glint-toksvig-compare: how much of the specular error of renormalized normal-map mips Toksvig removes,
-// measured against the ground truth (REFERENCE 2.4), through float64 formulas and through glint's own path.
+// measured against the ground truth (below), through float64 formulas and through glint's own path.
 //
 // Ground truth of a mip texel: the mean of max(0, N_i . H)^s over the base texels of its footprint
 // (glint/reference/toksvig_mips.h, mipFootprint), the base renormalized. Compared, per level and exponent,

@@ -188,7 +188,7 @@ TEST_CASE("derived maps follow glint/toksvig.h", "[toksvig][reference]") {
     const float r = 1.0f - chain[level].at(0, 0, 3);
     CHECK(factor[level].at(0, 0, 0) == toksvig::factor(r, s));
     CHECK(factor[level].at(0, 0, 1) == toksvig::factor(r, s) * s);
-    // ft = |Na| / (|Na| + s (1 - |Na|)), REFERENCE 2.2, written out here rather than through toksvig.h.
+    // ft = |Na| / (|Na| + s (1 - |Na|)), written out here rather than through toksvig.h.
     CHECK(factor[level].at(0, 0, 0) == Approx(r / (r + s * (1 - r))).epsilon(1e-5));
     CHECK(ggx[level].at(0, 0, 0) == toksvig::ggxAlpha(alpha, r));
     // alpha'^2 = alpha^2 + 2 (1 - r) / r, the stated convention.

@@ -1,6 +1,7 @@
 // WaveSim against facts that do not come from glint's own code: the exact discrete dispersion of a
-// standing wave (REFERENCE.md 1.2), conservation of the mean level, long-run stability at k = 0.49, the
-// reflection of an absorbing edge, and obstacle cells that stay at zero.
+// standing wave (the period the 5-point Verlet scheme gives a mode, below), conservation of the mean
+// level, long-run stability at k = 0.49, the reflection of an absorbing edge, and obstacle cells that
+// stay at zero.
 #include <glint/wave_sim.h>
 
 #include <cmath>
@@ -74,7 +75,7 @@ TEST_CASE("a standing wave keeps its exact discrete period and amplitude over ma
     for (uint32_t y = 0; y < desc.height; ++y)
       for (uint32_t x = 0; x < desc.width; ++x)
         shape[size_t(y) * desc.width + x] = mode(c.boundary, c.m, desc.width, x, a) * mode(c.boundary, c.n, desc.height, y, b);
-    // REFERENCE.md 1.2: lambda = 4k (sin^2(a/2) + sin^2(b/2)), cos(theta) = 1 - lambda/2.
+    // The scheme's exact dispersion: lambda = 4k (sin^2(a/2) + sin^2(b/2)), cos(theta) = 1 - lambda/2.
     const double lambda = 4 * k * (std::pow(std::sin(a / 2), 2) + std::pow(std::sin(b / 2), 2));
     const double theta = std::acos(1 - lambda / 2);
     const double period = 2 * kPi / theta;

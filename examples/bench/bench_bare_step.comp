@@ -1,8 +1,8 @@
 #version 460
 
-// glint-bench's yardstick: the bare 5-point Verlet step that REFERENCE.md section 3 measured, one step per
-// dispatch, 16 x 16 workgroups, R32F storage images, edges clamped (reflective), no damping, obstacles,
-// sponge or guard. It is what a user would write by hand, and WaveSim's full step is compared against it.
+// glint-bench's yardstick: the bare 5-point Verlet step, one step per dispatch, 16 x 16 workgroups, R32F
+// storage images, edges clamped (reflective), no damping, obstacles, sponge or guard. It is what a user
+// would write by hand, and WaveSim's full step is compared against it.
 layout(local_size_x = 16, local_size_y = 16) in;
 layout(binding = 0, r32f) uniform readonly image2D heightNow;
 layout(binding = 1, r32f) uniform image2D heightPrev;  // read, then overwritten with h_new

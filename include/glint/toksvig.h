@@ -9,7 +9,7 @@
 // - Toksvig variance: sigma2 = (1 - r) / r (infinite at r = 0).
 // - Blinn-Phong exponent s > 0. Toksvig factor ft = 1 / (1 + s * sigma2) = r / (r + s (1 - r)), computed
 //   in the second form so r = 0 gives ft = 0 without a division by zero. r is clamped to [0, 1] first, so
-//   ft <= 1 (8-bit decoded normals can be a little longer than 1: REFERENCE 2.3).
+//   ft <= 1 (8-bit decoded normals can be a little longer than 1: glint/normal_map.h).
 // - Filtered specular: spec = ft * (max(Na.H, 0) / r)^(ft * s); 0 when r = 0. Not energy-normalized;
 //   multiply by blinnPhongNormalization(ft * s) / blinnPhongNormalization(s) = (1 + ft s)/(1 + s) when the
 //   lobe must keep its normalized energy (ft alone is that ratio's large-s limit).

@@ -11,7 +11,8 @@
 //   the average, computed from the fp32 average before fp16 storage: fp16 stores 1 - |Na| to about 1e-3
 //   of its value down to 6.1e-5 (its smallest normal number) and in steps of 6e-8 below that, while |Na|
 //   itself would sit on fp16's 4.9e-4 grid below 1, and one step of that grid is already a large change
-//   of ft at high exponents (REFERENCE 2.3). The 6e-8 floor moves ft by at most about s * 6e-8: 6e-5 at
+//   of ft at high exponents (ft = 1 / (1 + s (1 - r) / r): at s = 1024 the first step below 1 takes ft
+//   from 1 to 0.67). The 6e-8 floor moves ft by at most about s * 6e-8: 6e-5 at
 //   s = 1024, 4e-3 at the largest exponent fp16 holds (65504). In a
 //   shader: r = 1.0 - texel.a (then toksvigSpecular(dot(texel.rgb, h), r, s) of glint/toksvig.glsl).
 //   Filtering across texels (bilinear, trilinear) averages A, i.e. the shortening within each texel; the

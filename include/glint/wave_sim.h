@@ -1,11 +1,12 @@
 // glint/wave_sim.h: height-field water on the GPU, read by the engine's vertex stage.
 //
-// WaveSim integrates the 2D wave equation with the Verlet rule of REFERENCE.md 1.1 (damping applied to
-// the velocity after the acceleration) in compute shaders over two R32F storage images, h and h_prev,
-// where each step's h_new overwrites h_prev. After the steps of a frame it publishes the surface into
-// one RGBA16F texture that stays the same VkImage, view and sampler for the object's whole life, so the
-// engine binds it once. Nothing is read back to the host in the frame loop. The CPU reference of every
-// rule here is glint/reference/wave.h; grid and coordinate conventions are in glint/wave_types.h.
+// WaveSim integrates the 2D wave equation with the Verlet rule v = ((h - h_prev) + k L) * d,
+// h_new = h + v (L the 5-point Laplacian, k = (c dt / dx)^2, the damping d applied to the velocity after
+// the acceleration) in compute shaders over two R32F storage images, h and h_prev, where each step's
+// h_new overwrites h_prev. After the steps of a frame it publishes the surface into one RGBA16F texture
+// that stays the same VkImage, view and sampler for the object's whole life, so the engine binds it
+// once. Nothing is read back to the host in the frame loop. The CPU reference of every rule here is
+// glint/reference/wave.h; grid and coordinate conventions are in glint/wave_types.h.
 //
 // Frame loop (frames in flight = F, WaveSimDesc::framesInFlight):
 //   sim.addDrop({...});                  // any time: queued on the host

@@ -12,10 +12,11 @@
 //   cover, so nothing is dropped and every level stays the plain average of the base.
 // - A texel holds (Na.x, Na.y, Na.z, 1 - |Na|). The fourth channel is the shortening of the average, not
 //   |Na|: in fp16 (the GPU's storage) |Na| just below 1 is stuck on a grid of 4.9e-4, and at high
-//   exponents one grid step moves ft a lot (REFERENCE 2.3); 1 - |Na| keeps fp16's relative precision
-//   (about 1e-3 of its value) all the way down to |Na| = 1. |Na| = 1 - A; the Toksvig variance is
-//   A / (1 - A). It is 0 for normals that all agree, 1 for normals that cancel, and slightly negative
-//   when renormalization is off and base normals are longer than 1 (glint/toksvig.h clamps r = |Na|).
+//   exponents one grid step moves ft a lot (at s = 1024 the first step below 1 takes ft from 1 to 0.67);
+//   1 - |Na| keeps fp16's relative precision (about 1e-3 of its value) all the way down to |Na| = 1.
+//   |Na| = 1 - A; the Toksvig variance is A / (1 - A). It is 0 for normals that all agree, 1 for normals
+//   that cancel, and slightly negative when renormalization is off and base normals are longer than 1
+//   (glint/toksvig.h clamps r = |Na|).
 // The reference sums in double precision and stores float.
 #pragma once
 

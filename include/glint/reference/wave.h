@@ -1,9 +1,9 @@
 // glint/reference/wave.h: the CPU reference of WaveSim, plain C++ (no Vulkan).
 //
 // The same update rule, boundaries, obstacles, disturbances, non-finite guard and published encoding
-// as the GPU (REFERENCE.md section 1), cell by cell and in the same order of operations, so that tools
-// can run the simulation without a GPU and tests can hold the GPU to it. WaveSim's tests require the
-// GPU to match this within 1e-5 of the wave's amplitude after 1,000 steps.
+// as the GPU, cell by cell and in the same order of operations, so that tools can run the simulation
+// without a GPU and tests can hold the GPU to it. WaveSim's tests require the GPU to match this within
+// 1e-5 of the wave's amplitude after 1,000 steps.
 //
 // One step, for every cell that is not an obstacle and not on an absorbing edge:
 //     L     = (left + right) + down + up - 4 h          (neighbours beyond an edge per WaveBoundary)
