@@ -44,8 +44,9 @@ struct DeviceRequirements {
 
 DeviceRequirements deviceRequirements();
 
-// Checks before device creation whether a physical device can run glint: its API version, features,
-// queue family and formats. The message names the first thing missing.
+// Checks before device creation whether a physical device can run glint: its API version, the features
+// of deviceRequirements() and the queue family's compute support. Formats are not checked here: each
+// object checks the formats it uses when it is created. The message names the first thing missing.
 Status checkPhysicalDevice(VkInstance instance, VkPhysicalDevice physicalDevice, uint32_t queueFamilyIndex,
                            PFN_vkGetInstanceProcAddr getInstanceProcAddr);
 
@@ -84,8 +85,10 @@ struct ContextState;
 
 class Context {
  public:
-  // Validates the description (null handles, version, enabled features, queue family) before
-  // loading anything; on failure nothing is left behind.
+  // Checks the description's handles and apiVersion, loads the instance functions through
+  // getInstanceProcAddr, checks the physical device and the queue family as checkPhysicalDevice does and
+  // the features enabled in deviceCreateInfo, and only then loads the device functions. On failure
+  // nothing is left behind.
   static Result<Context> create(const ContextDesc& desc);
 
   Context(Context&&) noexcept;
