@@ -19,7 +19,9 @@
 // engine orders them with semaphores).
 //
 // What record() does, in order, all in the engine's command buffer and outside a render pass:
-//   1. the first time: clears both height images, the obstacle mask and the blend image;
+//   1. the first time: clears the height images (two, four with blocking), the cell-factor image, the
+//      obstacle mask (unless recordObstacleCopy has filled it) and the blend image, and zeroes the
+//      non-finite counter;
 //   2. uploads what setState() and setObstacles() queued;
 //   3. lands the disturbances (one dispatch over the rectangle they touch, or the whole grid when the
 //      blend image or a new mask is involved): queued drops, moved bodies, the blend image (added, then
@@ -27,8 +29,9 @@
 //      factors the steps read (sponge factor, obstacle mark). With blocking on and steps to run, drops
 //      and bodies alone need no dispatch of their own: the first step dispatch lands them;
 //   4. runs the steps with a compute-to-compute barrier between dispatches, whatever the boundary modes
-//      (an absorbing edge cell is computed by its inward neighbour): one dispatch per step when
-//      WaveSimDesc::substepsPerDispatch is 1, else ceil(steps / limit) blocked dispatches;
+//      (an absorbing edge cell is computed by its inward neighbour): one dispatch per step when the
+//      resolved limit, substepsPerDispatch(), is 1 (automatic, 0, resolves to 1 today), else
+//      ceil(steps / limit) blocked dispatches;
 //   5. publishes the surface (when anything changed) and leaves it in WaveSimDesc::publishedState; with
 //      blocking the last step dispatch does it (the surface is in GENERAL during the step dispatches);
 //   6. copies the non-finite counter into this frame's slot of a host-visible ring.
