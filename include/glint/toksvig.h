@@ -1,7 +1,10 @@
 // glint/toksvig.h: the Toksvig formulas and the conventions every part of glint uses for them.
 //
-// These plain functions are the single C++ statement of the math; shaders/include/glint/toksvig.glsl
-// states the same functions with the same names in GLSL, and tests hold the two together.
+// These plain functions are the single C++ statement of the math. shaders/include/glint/toksvig.glsl
+// states the same math in GLSL, each function named with a toksvig prefix (variance is toksvigVariance,
+// ggxAlpha is toksvigGgxAlpha, ...) and with one more overload, toksvigSpecular(Na, H, s) from the
+// vectors; clampLength, specularFromDots and blinnPhongNormalization are C++ only.
+// tests/test_specular_lut.cpp holds each GLSL function to its C++ counterpart on the GPU.
 //
 // Conventions:
 // - Na is the average of unit normals (a mip texel of a normal map averaged WITHOUT renormalizing).
