@@ -3,7 +3,8 @@
 // No exception crosses glint's API (the core library is built with -fno-exceptions -fno-rtti).
 // A function that can fail returns a Status, or a Result<T> that holds either a T or a Status.
 // A failed Status carries a code, the VkResult when a Vulkan call failed, and a message that names
-// the bad field and its value, e.g. "WaveSimDesc.width = 0: must be at least 2".
+// the bad field and its value, e.g. "WaveSimDesc.stepRate = 0: must be a positive number of steps per
+// second".
 #pragma once
 
 #include <vulkan/vulkan_core.h>
