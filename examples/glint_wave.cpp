@@ -2,7 +2,8 @@
 // checking the simulation from outside.
 //
 //   glint-wave --init IN.exr --steps N --k K [--damping G] [--dt DT]
-//              [--boundary reflective|fixed|periodic|absorbing|sponge] [--obstacles MASK.png] --out OUT.exr
+//              [--boundary reflective|fixed|periodic|absorbing|sponge] [--obstacles MASK.png] [--validate]
+//              --out OUT.exr
 //
 // IN.exr's first channel is the initial height, at rest (h_prev = h); its size is the grid's. Each of
 // the N steps is one update of the rule in glint/reference/wave.h with k = (c dt / dx)^2 = K and the
@@ -77,6 +78,7 @@ int main(int argc, char** argv) {
   glint::HeadlessDesc deviceDesc;
   deviceDesc.device = deviceName;
   deviceDesc.graphics = false;
+  deviceDesc.validation = options.validation;
   glint::Result<glint::HeadlessDevice> device = glint::HeadlessDevice::create(deviceDesc);
   if (!device) return fail(device.message());
 
@@ -121,6 +123,8 @@ int main(int argc, char** argv) {
   region.state = state.state;
   glint::Result<std::vector<float>> values = device->readImageFloats(region);
   if (!values) return fail(values.message());
+  if (const uint32_t messages = device->validationMessageCount(); messages > 0)
+    return fail(std::to_string(messages) + " validation message(s), the last: " + device->lastValidationMessage());
   glint::io::FloatImage result{width, height, 1, std::move(values).value()};
   if (glint::Status status = glint::io::writeImage(out, result); !status) return fail("--out: " + status.message());
 

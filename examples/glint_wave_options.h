@@ -19,6 +19,7 @@ struct WaveOptions {
   double dt = 1.0 / 60.0;
   uint32_t spongeWidth = 16;
   bool quiet = false;
+  bool validation = false;
 };
 
 inline ParseOutcome parseWaveArguments(const std::vector<std::string>& arguments, WaveOptions& options,
@@ -39,6 +40,8 @@ inline ParseOutcome parseWaveArguments(const std::vector<std::string>& arguments
   app.add_option("--out", options.out, "final height: a single-channel 32-bit float EXR")->required();
   app.add_option("--device", options.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
   app.add_flag("--quiet", options.quiet, "no progress and no summary");
+  app.add_flag("--validate", options.validation,
+               "Khronos validation and synchronization validation; any message fails the run");
   const ParseOutcome outcome = parseCommandLine(app, arguments, out, err);
   if (!outcome.run) return outcome;
   auto number = [](double value) {

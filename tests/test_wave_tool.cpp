@@ -1,6 +1,7 @@
 // glint-wave checked from outside: CTest runs these hidden cases (tools.wave.*) with GLINT_WAVE_TOOL
-// naming the tool. They write an initial height field and an obstacle mask, run the tool, and hold
-// its output to the CPU reference; bad input must exit non-zero with one line on stderr.
+// naming the tool. They write an initial height field and an obstacle mask, run the tool (with
+// --validate: any validation message fails the run), and hold its output to the CPU reference; bad
+// input must exit non-zero with one line on stderr.
 #include <glint/io.h>
 #include <glint/reference/wave.h>
 
@@ -32,7 +33,7 @@ struct Run {
 
 Run runTool(const std::string& arguments, const std::string& name) {
   const std::string errors = kOutput + name + ".stderr.txt";
-  const std::string command = "'" + tool() + "' " + arguments + " --quiet 2> '" + errors + "'";
+  const std::string command = "'" + tool() + "' " + arguments + " --validate --quiet 2> '" + errors + "'";
   const int status = std::system(command.c_str());
   Run run;
   run.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
