@@ -439,13 +439,20 @@ int main(int argc, char** argv) {
     const std::string glibcTunables = tunablesEnv ? tunablesEnv : "unset";
     glint::HeadlessDesc headlessDesc;
     headlessDesc.device = device;
+    headlessDesc.validation = options.validation;
     glint::HeadlessDevice gpu = take(glint::HeadlessDevice::create(headlessDesc), "HeadlessDevice::create");
+    // With --validate, any message of the layer fails the run, before the JSON is written.
+    auto checkValidation = [&] {
+      if (const uint32_t messages = gpu.validationMessageCount(); messages > 0)
+        throw std::runtime_error(std::to_string(messages) + " validation message(s), the last: " +
+                                 gpu.lastValidationMessage());
+    };
     const char* threadsEnv = std::getenv("LP_NUM_THREADS");
     const std::string threads = threadsEnv ? threadsEnv : "unset";
     std::printf("glint-bench: %s, LP_NUM_THREADS=%s, MESA_SHADER_CACHE_DISABLE=%s, GLIBC_TUNABLES=%s, %u runs per figure after a "
-                "warm-up%s\n",
+                "warm-up%s%s\n",
                 gpu.driverInfo().c_str(), threads.c_str(), shaderCacheDisable.c_str(), glibcTunables.c_str(), runs,
-                quick ? " (--quick)" : "");
+                quick ? " (--quick)" : "", options.validation ? " (--validate: the figures include the layer's cost)" : "");
     if (gpu.timestampPeriodNs() <= 0) throw std::runtime_error("the queue has no timestamps");
 
     // Start-up first, before anything has compiled a pipeline in this process: Context::create, then one
@@ -579,6 +586,7 @@ int main(int argc, char** argv) {
       std::printf("wrote %s\n", jsonPath.c_str());
     };
     if (only == "startup") {
+      checkValidation();
       if (!jsonPath.empty()) closeJsonWithStartup(openJson());
       return 0;
     }
@@ -870,6 +878,7 @@ int main(int argc, char** argv) {
     }
     std::printf("start-up (Context + one of each object): %.2f ms  [target <= 50 ms]\n", startup.totalMs());
 
+    checkValidation();
     if (!jsonPath.empty()) {
       std::FILE* file = openJson();
       std::fprintf(file, "  \"timestamp_overhead_ms\": %.6g,\n", timestampOverheadMs);

@@ -14,6 +14,7 @@ struct BenchOptions {
   std::string jsonPath, device;
   bool quick = false, waveOnly = false;
   bool coldShaderCache = false;  // MESA_SHADER_CACHE_DISABLE=true before the device is created
+  bool validation = false;
   uint32_t runs = 0, frames = 0;  // 0: the default for the mode
   uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column and the pond's
   std::string blockedKernel = "automatic";  // WaveSimDesc::blockedKernel of the blocked column and start-up
@@ -44,6 +45,9 @@ inline ParseOutcome parseBenchArguments(const std::vector<std::string>& argument
                  "thread while ToksvigMipGenerator and SpecularLutBaker are made on the first, as an engine's job system would)")
       ->check(CLI::Range(1u, 2u));
   app.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  app.add_flag("--validate", o.validation,
+               "Khronos validation and synchronization validation; any message fails the run (the figures then "
+               "include the layer's cost)");
   app.add_option("--only", o.only, "what to time: all, toksvig (start-up, mip chains and LUT only) or startup")
       ->check(CLI::IsMember({"all", "toksvig", "startup"}));
   return parseCommandLine(app, arguments, out, err);

@@ -1,5 +1,6 @@
-# Runs glint-bench --quick and checks that it exits 0 and writes valid JSON with every key README
-# "Performance" promises. No timing is asserted: speed is for the benchmark to report, not for tests.
+# Runs glint-bench --quick --validate and checks that it exits 0 (so the validation layer reported
+# nothing) and writes valid JSON with every key README "Performance" promises. No timing is asserted:
+# speed is for the benchmark to report, not for tests.
 # cmake -DBENCH=<glint-bench> -DOUT=<json file> [-DMODE=startup_cold] -P bench_smoke.cmake
 # MODE=startup_cold: --only startup --cold-shader-cache --startup-threads 2 instead, which writes the head
 # and start-up only, with the objects created on two threads at once.
@@ -9,7 +10,7 @@ if(MODE STREQUAL "startup_cold")
 else()
   set(arguments --quick)
 endif()
-execute_process(COMMAND ${BENCH} ${arguments} --json ${OUT} RESULT_VARIABLE rc)
+execute_process(COMMAND ${BENCH} ${arguments} --validate --json ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "glint-bench ${arguments} exited with ${rc}")
 endif()
