@@ -1,5 +1,6 @@
-// Links glint::glint and uses it: creates the headless device and its context, and checks that the
-// device is usable. Exits 0 on success.
+// Links glint::glint and uses it: creates the headless device and its context (with the validation
+// layer and synchronization validation), and checks that the device is usable. Exits 0 on success, and
+// only if the layer reported nothing.
 #include <glint/context.h>
 #include <glint/headless.h>
 #include <glint/reference.h>
@@ -8,7 +9,9 @@
 #include <cstdio>
 
 int main() {
-  glint::Result<glint::HeadlessDevice> device = glint::HeadlessDevice::create();
+  glint::HeadlessDesc desc;
+  desc.validation = true;
+  glint::Result<glint::HeadlessDevice> device = glint::HeadlessDevice::create(desc);
   if (!device) {
     std::fprintf(stderr, "consumer: %s\n", device.message().c_str());
     return 1;
@@ -34,5 +37,10 @@ int main() {
   reference.addDrop({8.0f, 8.0f, 3.0f, 0.1f});
   reference.applyDisturbances();
   reference.step();
+  if (const uint32_t messages = device->validationMessageCount(); messages > 0) {
+    std::fprintf(stderr, "consumer: %u validation message(s), the last: %s\n", messages,
+                 device->lastValidationMessage().c_str());
+    return 1;
+  }
   return device->context().device() == device->device() && reference.heightAt(8, 8) > 0.0f ? 0 : 1;
 }
