@@ -77,13 +77,14 @@ add_test(NAME consumer.find_package
     -DPREFIX=${GLINT_CONSUMER_DIR}/prefix -DMODE=find_package -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer.find_package PROPERTIES FIXTURES_REQUIRED glint_installed LABELS consumer
-                     ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+                     ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
 add_test(NAME consumer.add_subdirectory
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBINARY_DIR=${GLINT_CONSUMER_DIR}/add_subdirectory
     -DGLINT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DMODE=add_subdirectory -DGENERATOR=${CMAKE_GENERATOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
+                     FAIL_REGULAR_EXPRESSION "validation (error|warning)")
 
 # The water demo, checked the way a person would look at it (label `water`).
 if(TARGET glint-water)
@@ -227,7 +228,8 @@ if(TARGET glint-bench)
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:glint-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/output/bench/bench.json
             -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
   file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output/bench)
-  set_tests_properties(bench.quick_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+  set_tests_properties(bench.quick_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
+                       FAIL_REGULAR_EXPRESSION "validation (error|warning)")
   # --only startup --cold-shader-cache: the start-up figures with Mesa's shader cache off, written as JSON.
   add_test(NAME bench.refuses_blocked_kernel
     COMMAND ${CMAKE_COMMAND} "-DEXPECT=--blocked-kernel: foo not in" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake
@@ -236,7 +238,8 @@ if(TARGET glint-bench)
   add_test(NAME bench.startup_cold_json
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:glint-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/output/bench/startup.json
             -DMODE=startup_cold -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)
-  set_tests_properties(bench.startup_cold_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+  set_tests_properties(bench.startup_cold_json PROPERTIES LABELS bench ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
+                       FAIL_REGULAR_EXPRESSION "validation (error|warning)")
 endif()
 
 # The sanitizer build (GLINT_SANITIZE): every test runs with the sanitizer options and suppressions of
@@ -283,6 +286,7 @@ add_subdirectory(fuzz)
 if(TARGET glint-info)
   add_test(NAME tool.glint-info COMMAND glint-info --validate)
   set_tests_properties(tool.glint-info PROPERTIES LABELS tools PASS_REGULAR_EXPRESSION "glint needs: Vulkan 1\\.3"
+                       FAIL_REGULAR_EXPRESSION "validation (error|warning)"
                        ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
   add_test(NAME tool.glint-info.bad-argument COMMAND glint-info --no-such-option)
   set_tests_properties(tool.glint-info.bad-argument PROPERTIES LABELS tools WILL_FAIL TRUE

@@ -98,6 +98,7 @@ TEST_CASE("glint-wave matches the CPU reference for every boundary mode", "[.][w
     const Run run = runTool(arguments, std::string("wave_") + c.boundary);
     INFO(run.stderrText);
     REQUIRE(run.exitCode == 0);
+    CHECK(run.stderrText.find("validation") == std::string::npos);  // also a message as the tool exits
 
     Result<io::FloatImage> result = io::readImage(out);
     REQUIRE(result.ok());
