@@ -30,8 +30,8 @@ function(require_positive)  # require_positive(<key path...>): a number > 0
     message(FATAL_ERROR "${OUT}: ${ARGN} = '${value}' ${error}: expected a number > 0")
   endif()
 endfunction()
-foreach(key device driver lp_num_threads runs mesa_shader_cache_disable glibc_tunables substeps_per_dispatch blocked_kernel
-            substeps_per_dispatch_used blocked_kernel_used)
+foreach(key device driver lp_num_threads runs quick mesa_shader_cache_disable glibc_tunables substeps_per_dispatch
+            blocked_kernel substeps_per_dispatch_used blocked_kernel_used)
   require(${key})
 endforeach()
 foreach(key threads context_ms wavesim_ms toksvig_mips_ms specular_lut_ms objects_ms total_ms first_use_ms wavesim_128_bytes
@@ -57,14 +57,16 @@ endif()
 math(EXPR last "${sizes} - 1")
 foreach(i RANGE ${last})
   foreach(key size steps bare_cells_per_s wavesim_cells_per_s wavesim_full_cells_per_s cpu_reference_cells_per_s
-              wavesim_over_bare wavesim_full_over_bare wavesim_ms_per_step wavesim_bytes wavesim_bytes_per_cell)
+              wavesim_over_bare wavesim_full_over_bare wavesim_blocked_cells_per_s wavesim_blocked_over_bare
+              wavesim_ms_per_step wavesim_bytes wavesim_bytes_per_cell)
     require_positive(wave_step ${i} ${key})
   endforeach()
 endforeach()
-foreach(key simulation_ms publish_ms water_ms draw_ms total_ms water_share seed_batch seed_ms_per_frame seed_share)
+foreach(key grid width height frames simulation_ms publish_ms water_ms draw_ms total_ms water_share seed_batch
+            seed_ms_per_frame seed_share)
   require_positive(frame ${key})
 endforeach()
-foreach(key levels gpu_ms cpu_reference_ms create_ms bytes)
+foreach(key size levels gpu_ms cpu_reference_ms create_ms bytes)
   require_positive(toksvig_mips ${key})
 endforeach()
 string(JSON variants LENGTH "${json}" toksvig_variants)
@@ -77,6 +79,6 @@ foreach(i RANGE 3)
   require_positive(toksvig_variants ${i} gpu_ms)
   require_positive(toksvig_variants ${i} pipeline_ms)
 endforeach()
-foreach(key gpu_ms cpu_reference_ms)
+foreach(key exponents size gpu_ms cpu_reference_ms)
   require_positive(specular_lut ${key})
 endforeach()
