@@ -11,8 +11,8 @@ namespace glint {
 
 // How a texel's bytes become a normal (x, y, z):
 // - UNORM channels decode as 2c / (2^bits - 1) - 1. For 8 bits there is no exact zero (the codes nearest
-//   it decode to -1/255 and +1/255), and with each component up to 1/255 off, decoded lengths range about
-//   0.9937..1.0062 even for a perfect map.
+//   it decode to -1/255 and +1/255), and with each component up to 1/255 off, decoded lengths range
+//   0.9933..1.0067 even for a perfect map (every code a unit normal rounds to).
 // - Two-channel encodings (BC5-style) hold x and y; z = sqrt(max(0, 1 - x^2 - y^2)) (z >= 0).
 // - Float encodings hold x, y, z as they are (signed, not 2c - 1).
 // A fourth channel is ignored. Multi-byte channels are in the host's byte order.
