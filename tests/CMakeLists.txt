@@ -68,6 +68,10 @@ endif()
 
 # A consumer project links glint, once through the installed package and once with add_subdirectory.
 set(GLINT_CONSUMER_DIR ${CMAKE_CURRENT_BINARY_DIR}/consumer)
+set(GLINT_CONSUMER_SANITIZER_SOURCES "")
+if(GLINT_SANITIZE)
+  set(GLINT_CONSUMER_SANITIZER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/keep_libraries_loaded.cpp)
+endif()
 add_test(NAME install.package
   COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${GLINT_CONSUMER_DIR}/prefix)
 set_tests_properties(install.package PROPERTIES FIXTURES_SETUP glint_installed LABELS consumer)
@@ -75,14 +79,14 @@ add_test(NAME consumer.find_package
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBINARY_DIR=${GLINT_CONSUMER_DIR}/find_package
     -DPREFIX=${GLINT_CONSUMER_DIR}/prefix -DMODE=find_package -DGENERATOR=${CMAKE_GENERATOR}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+    -DSANITIZER_SOURCES=${GLINT_CONSUMER_SANITIZER_SOURCES} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer.find_package PROPERTIES FIXTURES_REQUIRED glint_installed LABELS consumer
                      ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
 add_test(NAME consumer.add_subdirectory
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBINARY_DIR=${GLINT_CONSUMER_DIR}/add_subdirectory
     -DGLINT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DMODE=add_subdirectory -DGENERATOR=${CMAKE_GENERATOR}
-    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+    -DSANITIZER_SOURCES=${GLINT_CONSUMER_SANITIZER_SOURCES} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
                      FAIL_REGULAR_EXPRESSION "validation (error|warning)")
 

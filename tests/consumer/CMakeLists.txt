@@ -11,3 +11,8 @@ endif()
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE glint::glint)
+# In glint's sanitizer build: keep the validation layer loaded to exit, as glint's own executables do there
+# (tests/sanitizers/keep_libraries_loaded.cpp), so that LeakSanitizer can name its module.
+if(GLINT_CONSUMER_SANITIZER_SOURCES)
+  target_sources(consumer PRIVATE ${GLINT_CONSUMER_SANITIZER_SOURCES})
+endif()

@@ -1,8 +1,10 @@
 # cmake -DSOURCE_DIR= -DBINARY_DIR= -DMODE=find_package|add_subdirectory [-DPREFIX=] [-DGLINT_SOURCE_DIR=]
-#       -DGENERATOR= -P run.cmake
-# Configures, builds and runs the consumer project; fails on the first step that fails.
+#       [-DSANITIZER_SOURCES=] -DGENERATOR= -P run.cmake
+# Configures, builds and runs the consumer project; fails on the first step that fails. SANITIZER_SOURCES:
+# what the sanitizer build links into every executable (tests/sanitizers/sanitizers.cmake), empty otherwise.
 file(REMOVE_RECURSE ${BINARY_DIR})
-set(args -S ${SOURCE_DIR} -B ${BINARY_DIR} -G ${GENERATOR} -DGLINT_CONSUMER_MODE=${MODE} -DCMAKE_BUILD_TYPE=Release)
+set(args -S ${SOURCE_DIR} -B ${BINARY_DIR} -G ${GENERATOR} -DGLINT_CONSUMER_MODE=${MODE} -DCMAKE_BUILD_TYPE=Release
+         "-DGLINT_CONSUMER_SANITIZER_SOURCES=${SANITIZER_SOURCES}")
 if(MODE STREQUAL "find_package")
   list(APPEND args -DCMAKE_PREFIX_PATH=${PREFIX})
 else()
