@@ -41,7 +41,7 @@ static_assert(offsetof(VkPhysicalDeviceVulkan13Features, maintenance4) + sizeof(
               (0 GLINT_FEATURES_1_3(GLINT_COUNT)) * sizeof(VkBool32));
 #undef GLINT_COUNT
 
-// "Vulkan 1.3, <each feature asked for>, <each extension>".
+// "Vulkan 1.3, <each feature asked for>, <the workgroup limit>, <each extension>".
 std::string describe(const glint::DeviceRequirements& requirements) {
   std::string text = "Vulkan " + std::to_string(VK_API_VERSION_MAJOR(requirements.apiVersion)) + "." +
                      std::to_string(VK_API_VERSION_MINOR(requirements.apiVersion));
@@ -51,6 +51,7 @@ std::string describe(const glint::DeviceRequirements& requirements) {
   GLINT_FEATURES_1_3(GLINT_1_3)
 #undef GLINT_1_3
 #undef GLINT_1_0
+  text += ", maxComputeWorkGroupInvocations >= " + std::to_string(requirements.minComputeWorkGroupInvocations);
   for (uint32_t i = 0; i < requirements.extensionCount; ++i) text += std::string(", ") + requirements.extensions[i];
   return text;
 }

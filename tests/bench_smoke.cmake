@@ -66,6 +66,7 @@ foreach(key grid width height frames simulation_ms publish_ms water_ms draw_ms t
             seed_ms_per_frame seed_share)
   require_positive(frame ${key})
 endforeach()
+require(frame pond_substeps_per_dispatch)  # 0 (automatic) on a GPU
 foreach(key size levels gpu_ms cpu_reference_ms create_ms bytes)
   require_positive(toksvig_mips ${key})
 endforeach()

@@ -1,5 +1,6 @@
 // glint/toksvig.glsl: Toksvig-filtered specular for engines' shaders.
-// The same functions, names and conventions as include/glint/toksvig.h (read its header comment):
+// The math and conventions of include/glint/toksvig.h (its header comment says which C++ function each
+// of these, named with a toksvig prefix, states):
 // r = |Na| of an average of unit normals (not renormalized), sigma2 = (1 - r) / r, Blinn-Phong exponent
 // s > 0, ft = r / (r + s (1 - r)), spec = ft * (max(Na.H, 0) / r)^(ft s), GGX alpha'^2 = alpha^2 + 2 sigma2.
 #ifndef GLINT_TOKSVIG_GLSL
