@@ -192,8 +192,9 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
     derived.blockedKernel = context.properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU && tilesFit
                                 ? WaveBlockedKernel::sharedTiles
                                 : WaveBlockedKernel::registerStrips;
-  // Automatic is one step per dispatch for now: on lavapipe the register strips' pipeline takes 185-245 ms
-  // to create and the tiles run slowly (see WaveSimDesc::substepsPerDispatch), and no GPU has been measured.
+  // Automatic is one step per dispatch for now: on lavapipe the register strips are no faster than it at
+  // 4 steps a dispatch and slower at 2, cost 35-77 ms more to create, and the tiles run slowly (see
+  // WaveSimDesc::substepsPerDispatch); no GPU has been measured.
   if (derived.substeps == 0) derived.substeps = 1;
   derived.stepRate = desc.stepRate;
   if (desc.courantSquared != 0.0f) {

@@ -3,9 +3,10 @@
 // non-finite guard, the published surface's cleaning and the footprints' displacement.
 // The includer may define GLINT_WAVE_NO_ABSORBING (see kAbsXMin); it must include shader_interface.h first.
 //
-// These functions, and the blocked steps that inline them once per column and level, are written as
+// The functions the blocked steps inline once per column and level (the edge rule, the finiteness
+// test, the Verlet update, Mur's rule, the footprints), and the blocked steps themselves, are written as
 // selects between values computed beforehand: no `if` around an assignment, no early return, and no
-// && or || whose right side is more than a name or a constant. glslang compiles each of those to a
+// && or || whose right side is more than a name or a constant (kLastColumn, not kWidth - 1). glslang compiles each of those to a
 // branch, spirv-opt keeps them, and lavapipe's vkCreateComputePipelines grows with the blocks it
 // processes: the register strips went from 3004 blocks and 172-194 ms to 145 blocks and about 60 ms
 // (examples/bench/README.md). lavapipe runs both sides of a branch anyway, and the values are the same.
@@ -19,6 +20,7 @@ layout(constant_id = kWaveSpecEdgeXMin) const uint kEdgeXMin = kWaveBoundaryRefl
 layout(constant_id = kWaveSpecEdgeXMax) const uint kEdgeXMax = kWaveBoundaryReflective;
 layout(constant_id = kWaveSpecEdgeYMin) const uint kEdgeYMin = kWaveBoundaryReflective;
 layout(constant_id = kWaveSpecEdgeYMax) const uint kEdgeYMax = kWaveBoundaryReflective;
+const int kLastColumn = kWidth - 1, kLastRow = kHeight - 1;
 
 bool waveFinite(float value) {
   const bool nan = isnan(value), inf = isinf(value);
@@ -40,9 +42,9 @@ int neighbourIndex(int i, int size, bool below, uint mode) {
 // neighbourIndex clamped onto a fixed edge's ghost (left, right, down, up) read 0.
 void zeroBeyondFixedEdges(ivec2 p, inout float left, inout float right, inout float down, inout float up) {
   if (kEdgeXMin == kWaveBoundaryFixed && p.x == 0) left = 0.0;
-  if (kEdgeXMax == kWaveBoundaryFixed && p.x == kWidth - 1) right = 0.0;
+  if (kEdgeXMax == kWaveBoundaryFixed && p.x == kLastColumn) right = 0.0;
   if (kEdgeYMin == kWaveBoundaryFixed && p.y == 0) down = 0.0;
-  if (kEdgeYMax == kWaveBoundaryFixed && p.y == kHeight - 1) up = 0.0;
+  if (kEdgeYMax == kWaveBoundaryFixed && p.y == kLastRow) up = 0.0;
 }
 
 const bool kPeriodicX = kEdgeXMin == kWaveBoundaryPeriodic;  // checkEdges: both edges or neither
@@ -81,9 +83,8 @@ void edgeRule(int gx, int gy, float hc, inout float left, inout float right, ino
   const float beyondXMax = kEdgeXMax == kWaveBoundaryFixed ? 0.0 : hc;
   const float beyondYMin = kEdgeYMin == kWaveBoundaryFixed ? 0.0 : hc;
   const float beyondYMax = kEdgeYMax == kWaveBoundaryFixed ? 0.0 : hc;
-  const int lastColumn = kWidth - 1, lastRow = kHeight - 1;
-  const bool atXMin = !kPeriodicX && gx == 0, atXMax = !kPeriodicX && gx == lastColumn;
-  const bool atYMin = !kPeriodicY && gy == 0, atYMax = !kPeriodicY && gy == lastRow;
+  const bool atXMin = !kPeriodicX && gx == 0, atXMax = !kPeriodicX && gx == kLastColumn;
+  const bool atYMin = !kPeriodicY && gy == 0, atYMax = !kPeriodicY && gy == kLastRow;
   left = atXMin ? beyondXMin : left;
   right = atXMax ? beyondXMax : right;
   down = atYMin ? beyondYMin : down;
@@ -122,9 +123,8 @@ float murValue(float hIn, float inNew, float hEdge, float edgeFactor, float coef
 
 // Whether grid cell p lies on an absorbing edge: such a cell is written by its inward neighbour.
 bool isMurCell(ivec2 p) {
-  const int lastColumn = kWidth - 1, lastRow = kHeight - 1;
-  const bool xMin = kAbsXMin && p.x == 0, xMax = kAbsXMax && p.x == lastColumn;
-  const bool yMin = kAbsYMin && p.y == 0, yMax = kAbsYMax && p.y == lastRow;
+  const bool xMin = kAbsXMin && p.x == 0, xMax = kAbsXMax && p.x == kLastColumn;
+  const bool yMin = kAbsYMin && p.y == 0, yMax = kAbsYMax && p.y == kLastRow;
   return xMin || xMax || yMin || yMax;
 }
 

@@ -88,7 +88,7 @@ int sourceIndex(int i, int size, bool periodic) {
 // and the edge cell's factor. A corner between two absorbing edges takes its diagonal neighbour. The
 // tests on c keep the reads inside the level's exact columns (see the x edges in advanceLevel).
 float murRowCell(const int s, const int c, const int gx0, const int inSlot, const int edgeSlot, float edgeFactor) {
-  const int gx = gx0 + c, lastColumn = kWidth - 1;
+  const int gx = gx0 + c;
   float hIn = heights[s - 1][inSlot][c], inNew = heights[s][2][c], coefficient = pc.murCoefficient;
   // The tests on c are constants once unrolled; the corner tests are selects.
   if (c + 1 < kLoaded - s) {
@@ -100,7 +100,7 @@ float murRowCell(const int s, const int c, const int gx0, const int inSlot, cons
   }
   if (c > s) {
     const float cornerIn = heights[s - 1][inSlot][c - 1], cornerNew = heights[s][2][c - 1];
-    const bool corner = kAbsXMax && gx == lastColumn;
+    const bool corner = kAbsXMax && gx == kLastColumn;
     hIn = corner ? cornerIn : hIn;
     inNew = corner ? cornerNew : inNew;
     coefficient = corner ? pc.murDiagonalCoefficient : coefficient;
@@ -141,24 +141,24 @@ void advanceLevel(const int s, const int r, const int gx0, const bool useFactors
   // the reads inside the level's columns.
   if (kAbsXMin || kAbsXMax) {
     [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
-      const int gx = gx0 + c, lastColumn = kWidth - 1;
+      const int gx = gx0 + c;
       if (c + 1 < kLoaded - s) {  // a constant once unrolled, as c > s below
         const float mur = murValue(heights[s - 1][1][c + 1], next[c + 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
         next[c] = kAbsXMin && gx == 0 ? mur : next[c];
       }
       if (c > s) {
         const float mur = murValue(heights[s - 1][1][c - 1], next[c - 1], heights[s - 1][1][c], factors[s][c], pc.murCoefficient);
-        next[c] = kAbsXMax && gx == lastColumn ? mur : next[c];
+        next[c] = kAbsXMax && gx == kLastColumn ? mur : next[c];
       }
     }
   }
   // An absorbing last row, from the row before it (level s's newest row so far); its corners
   // between two absorbing edges from the diagonal neighbour.
   if (kAbsYMax) {
-    const bool lastRow = gy == kHeight - 1;
+    const bool onLastRow = gy == kLastRow;
     [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
       const float mur = murRowCell(s, c, gx0, 0, 1, factors[s][c]);
-      next[c] = lastRow ? mur : next[c];
+      next[c] = onLastRow ? mur : next[c];
     }
   }
   [[unroll]] for (int c = s; c < kLoaded - s; ++c) {
