@@ -312,3 +312,24 @@ TEST_CASE("an OpenEXR header that claims more than the file holds is refused bef
   INFO(wide.message());
   CHECK(wide.message().find("100000 x 10") != std::string::npos);
 }
+
+TEST_CASE("an OpenEXR channel of a pixel type OpenEXR does not define is refused before OpenImageIO sees it",
+          "[io][errors]") {
+  // Regression (found by the image_files fuzzer): OpenImageIO 2.4 aborts the process on such a channel.
+  auto little = [](int32_t value) {
+    return std::string{char(value), char(value >> 8), char(value >> 16), char(value >> 24)};
+  };
+  // One channel "B": pixel type, pLinear and 3 reserved bytes, x and y sampling; then the list's end.
+  auto channels = [&](int32_t pixelType) {
+    return std::string("B") + '\0' + little(pixelType) + std::string(4, '\0') + little(1) + little(1) + '\0';
+  };
+  for (int32_t pixelType : {3, 514, -1}) {
+    const std::string path = kOutput + "exr_pixel_type_" + std::to_string(pixelType) + ".exr";
+    writeBytes(path, exrHeader(0, {{"channels", "chlist", 19, channels(pixelType)}}));
+    Result<std::vector<io::FloatImage>> images = io::readSubimages(path);
+    REQUIRE_FALSE(images.ok());
+    INFO(images.message());
+    CHECK(images.status().code() == ErrorCode::invalidFile);
+    CHECK(images.message().find("channel 'B' has pixel type " + std::to_string(pixelType)) != std::string::npos);
+  }
+}

@@ -126,8 +126,9 @@ int32_t fixedExrSize(const std::string& type) {
 // with the file (a string attribute is zero-filled, up to 2 GiB), and sizes its offset tables from the
 // data window and tile size in the header. So before OpenImageIO hands a file to OpenEXR, its headers
 // are walked here: every attribute must fit in what is left of the file, every data or display window
-// must be within kMaxImageDimension, and the offsets of a tiled part's tiles must fit in the file.
-// Found by the image_files fuzzer: a 1.5 KB file that made readSubimages take 2 GiB.
+// must be within kMaxImageDimension, the offsets of a tiled part's tiles must fit in the file, and every
+// channel's pixel type must be one OpenEXR defines. Found by the image_files fuzzer: a 1.5 KB file that
+// made readSubimages take 2 GiB, and a channel of pixel type 514 on which OpenImageIO 2.4 aborts.
 Status checkExrHeaders(const std::string& path, uint64_t fileSize) {
   std::ifstream file(path, std::ios::binary);
   auto readBytes = [&](void* data, size_t size) { return bool(file.read(static_cast<char*>(data), std::streamsize(size))); };
@@ -180,7 +181,13 @@ Status checkExrHeaders(const std::string& path, uint64_t fileSize) {
           if (channel.empty()) break;
           used += 16;  // pixel type, pLinear + 3 reserved, x and y sampling
           if (used > size) break;
-          file.seekg(16, std::ios::cur);
+          // OpenImageIO 2.4 aborts the process on a pixel type OpenEXR does not define (the fuzzer found it).
+          int32_t pixelType = 0;
+          if (!readInt(pixelType)) return corrupt("attribute '" + name + "' is cut short");
+          if (pixelType < 0 || pixelType > 2)
+            return corrupt("channel '" + channel + "' has pixel type " + std::to_string(pixelType) +
+                           " (OpenEXR's are 0: uint, 1: half, 2: float)");
+          file.seekg(12, std::ios::cur);
         }
         if (used != size)
           return corrupt("attribute '" + name + "' (chlist) claims " + std::to_string(size) +
