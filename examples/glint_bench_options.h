@@ -32,7 +32,7 @@ inline ParseOutcome parseBenchArguments(const std::vector<std::string>& argument
   app.add_option("--frames", o.frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
   app.add_flag("--wave-only", o.waveOnly, "time only WaveSim (start-up, steps, the pond frame)");
   app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column and of the pond's simulation in the pond frame and seed figures (default 0: WaveSim's automatic choice for the blocked column; for the pond, 2 on a CPU device and automatic elsewhere)")
-      ->check(CLI::Range(0u, 4u));
+      ->check(CLI::Range(0u, 8u));
   app.add_option("--blocked-kernel", o.blockedKernel,
                  "WaveSimDesc.blockedKernel of the blocked column and of the start-up WaveSim: automatic (the default), "
                  "strips or tiles (the pond keeps automatic)")

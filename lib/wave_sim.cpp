@@ -5,6 +5,8 @@
 #include <glint_shaders/wave_disturb_comp.spv.h>
 #include <glint_shaders/wave_publish_comp.spv.h>
 #include <glint_shaders/wave_step_blocked_comp.spv.h>
+#include <glint_shaders/wave_step_blocked_eight_levels_comp.spv.h>
+#include <glint_shaders/wave_step_blocked_eight_levels_no_absorbing_comp.spv.h>
 #include <glint_shaders/wave_step_blocked_no_absorbing_comp.spv.h>
 #include <glint_shaders/wave_step_blocked_two_levels_comp.spv.h>
 #include <glint_shaders/wave_step_blocked_two_levels_no_absorbing_comp.spv.h>
@@ -175,6 +177,11 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
   if (desc.blockedKernel > WaveBlockedKernel::sharedTiles)
     return invalid("WaveSimDesc.blockedKernel = " + std::to_string(uint32_t(desc.blockedKernel)) +
                    ": must be automatic (0), registerStrips (1) or sharedTiles (2)");
+  if (desc.blockedKernel == WaveBlockedKernel::sharedTiles && desc.substepsPerDispatch > gpu::kWaveTileMaxSubsteps)
+    return invalid("WaveSimDesc.substepsPerDispatch = " + std::to_string(desc.substepsPerDispatch) +
+                   " with blockedKernel = sharedTiles: the tiles advance at most " +
+                   std::to_string(gpu::kWaveTileMaxSubsteps) + " steps a dispatch (registerStrips up to " +
+                   std::to_string(gpu::kWaveMaxSubsteps) + ")");
   if (Status status = checkEdges(desc); !status) return status;
 
   Derived derived;
@@ -188,13 +195,16 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
                              " bytes of compute shared memory and this device has " + std::to_string(sharedLimit) +
                              " (use registerStrips or automatic)");
   derived.blockedKernel = desc.blockedKernel;
+  // The tiles for a GPU that has their shared memory, up to their step limit; the strips otherwise.
+  const bool tilesTake = desc.substepsPerDispatch <= gpu::kWaveTileMaxSubsteps;
   if (derived.blockedKernel == WaveBlockedKernel::automatic)
-    derived.blockedKernel = context.properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU && tilesFit
+    derived.blockedKernel = context.properties.deviceType != VK_PHYSICAL_DEVICE_TYPE_CPU && tilesFit && tilesTake
                                 ? WaveBlockedKernel::sharedTiles
                                 : WaveBlockedKernel::registerStrips;
-  // Automatic is one step per dispatch for now: on lavapipe the register strips are no faster than it at
-  // 4 steps a dispatch and slower at 2, cost 35-77 ms more to create, and the tiles run slowly (see
-  // WaveSimDesc::substepsPerDispatch); no GPU has been measured.
+  // Automatic is one step per dispatch for now: on lavapipe the register strips are slower than it at 2
+  // steps a dispatch and faster at 4 and 8 from 512^2 up (most at 8), but cost 35-77 ms more to
+  // create at 2 and 4 and about 2.7 times that at 8, which an engine should choose to pay; the tiles
+  // run slowly there (see WaveSimDesc::substepsPerDispatch); no GPU has been measured.
   if (derived.substeps == 0) derived.substeps = 1;
   derived.stepRate = desc.stepRate;
   if (desc.courantSquared != 0.0f) {
@@ -544,7 +554,8 @@ Status WaveSim::State::createPipelines() {
       // A workgroup is one row of strips: one lavapipe subgroup (8 lanes) on a CPU device, where more
       // strips per workgroup would only leave small grids with fewer workgroups than threads; two
       // 32-wide waves elsewhere (unmeasured). The build without Mur's edge code when no edge is absorbing,
-      // and for at most 2 steps a dispatch the two-level build (a 3-cell halo, about half the code).
+      // and the build with the fewest levels that covers the limit: 2 (a 3-cell halo, about half the
+      // code of 4), 4 or 8 (about twice the code of 4).
       blockGroup = context->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 64;
       kernel.groupX = blockGroup;
       kernel.groupY = 1;
@@ -553,9 +564,12 @@ Status WaveSim::State::createPipelines() {
       if (derived.substeps == 2)
         blockedShader = absorbing ? std::span<const uint32_t>(spirv::wave_step_blocked_two_levels_comp)
                                   : std::span<const uint32_t>(spirv::wave_step_blocked_two_levels_no_absorbing_comp);
-      else
+      else if (derived.substeps <= 4)
         blockedShader = absorbing ? std::span<const uint32_t>(spirv::wave_step_blocked_comp)
                                   : std::span<const uint32_t>(spirv::wave_step_blocked_no_absorbing_comp);
+      else
+        blockedShader = absorbing ? std::span<const uint32_t>(spirv::wave_step_blocked_eight_levels_comp)
+                                  : std::span<const uint32_t>(spirv::wave_step_blocked_eight_levels_no_absorbing_comp);
     }
     if (Status s = build("WaveSim blocked step", blockedShader, blockedBindings, sizeof(gpu::WaveStepConstants),
                          kernel, blocked);

@@ -15,6 +15,8 @@ glint_embed_shaders(
     wave_step_blocked_no_absorbing.comp
     wave_step_blocked_two_levels.comp
     wave_step_blocked_two_levels_no_absorbing.comp
+    wave_step_blocked_eight_levels.comp
+    wave_step_blocked_eight_levels_no_absorbing.comp
     wave_step_tiled.comp
     # Test-only: they check shaders/include/glint/water_surface.glsl in the compute and vertex stages.
     test_water_surface_probe.comp

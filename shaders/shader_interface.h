@@ -72,15 +72,18 @@ GLINT_CONST uint kWaveBlockFlagFactors = 2;     // read the cell factor image
 GLINT_CONST uint kWaveBlockFlagPublish = 4;     // also write the published surface after the last substep
 GLINT_CONST uint kWaveBlockFlagFootprints = 8;  // add the queued footprints to h and h_prev first
 // Temporal blocking, the CPU kernel (wave_step_blocked.glsl): each invocation advances a strip of kWaveBlockStrip x
-// kWaveBlockRows cells by up to kWaveMaxSubsteps steps in registers, loading kWaveMaxSubsteps + 1 more
-// columns on each side; a workgroup is one row of strips (its size a specialization constant).
+// kWaveBlockRows cells by up to kWaveMaxSubsteps steps in registers (builds of 2, 4 and 8 levels), loading
+// one more column than its level count on each side; a workgroup is one row of strips (its size a
+// specialization constant).
 GLINT_CONST uint kWaveBlockStrip = 16;
 GLINT_CONST uint kWaveBlockRows = 64;
-GLINT_CONST uint kWaveMaxSubsteps = 4;
+GLINT_CONST uint kWaveMaxSubsteps = 8;
 // The GPU kernel (wave_step_tiled.comp): each kWaveGroupSize-square workgroup advances a kWaveBlockTile-
-// square tile in shared memory, loaded with a halo of up to kWaveMaxSubsteps + 1 cells.
+// square tile in shared memory by up to kWaveTileMaxSubsteps steps, loaded with a halo of up to
+// kWaveTileMaxSubsteps + 1 cells.
 GLINT_CONST uint kWaveBlockTile = 32;
-GLINT_CONST uint kWaveBlockTileSide = kWaveBlockTile + 2 * (kWaveMaxSubsteps + 1);
+GLINT_CONST uint kWaveTileMaxSubsteps = 4;
+GLINT_CONST uint kWaveBlockTileSide = kWaveBlockTile + 2 * (kWaveTileMaxSubsteps + 1);
 // Its shared memory: kWaveBlockTilePlanes planes of kWaveBlockTileSide^2 floats (h and h_prev, which
 // alternate, and the cell factors). WaveSim checks the device's maxComputeSharedMemorySize against it.
 GLINT_CONST uint kWaveBlockTilePlanes = 3;

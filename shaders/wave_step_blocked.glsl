@@ -1,7 +1,9 @@
 // The body of wave_step_blocked*.comp. GLINT_WAVE_NO_ABSORBING: no edge is absorbing, so the SPIR-V holds
-// none of Mur's edge code (see kAbsXMin). GLINT_WAVE_BLOCK_TWO_LEVELS: at most 2 steps a dispatch, so
-// the halo is 3 cells instead of kWaveMaxSubsteps + 1 and there are two levels: about half the code to
-// create, and fewer cells to load a row.
+// none of Mur's edge code (see kAbsXMin). GLINT_WAVE_BLOCK_LEVELS: the most steps a dispatch of this
+// build advances, 2, 4 (the default) or kWaveMaxSubsteps = 8. The halo is one cell more than that, so a
+// build with fewer levels has less code to create and fewer cells to load a row; lavapipe creates the
+// eight-level build in about twice the time of the four-level one, and it runs faster per step, since
+// its loads and stores are paid once per 8 steps (examples/bench/README.md, 2026-12-20).
 #ifndef GLINT_WAVE_STEP_BLOCKED_GLSL
 #define GLINT_WAVE_STEP_BLOCKED_GLSL
 
@@ -56,15 +58,12 @@ WaveStepConstants pc;  // = pushed, read once at the top of main (shader_interfa
 
 const int kStrip = int(kWaveBlockStrip);
 const int kRows = int(kWaveBlockRows);
-#ifdef GLINT_WAVE_BLOCK_TWO_LEVELS
-const int kMax = 2;
-#else
-const int kMax = int(kWaveMaxSubsteps);
+#ifndef GLINT_WAVE_BLOCK_LEVELS
+#define GLINT_WAVE_BLOCK_LEVELS 4
 #endif
-// Levels 3 and 4 as array indices that stay in range in the two-level build (where pick never takes them).
-const int kLevel3 = kMax >= 3 ? 3 : kMax, kLevel4 = kMax >= 4 ? 4 : kMax;
+const int kMax = GLINT_WAVE_BLOCK_LEVELS;
 // The levels this pipeline computes: WaveSimDesc::substepsPerDispatch. Every row computes them all
-// whatever pc.substeps is (branching on it would not save the work on lavapipe, see pick), so a
+// whatever pc.substeps is (branching on it would not save the work on lavapipe, see levelHeight), so a
 // dispatch costs the same for any step count up to this; lavapipe folds the levels above it away.
 layout(constant_id = kWaveSpecBlockLevels) const int kLevels = kMax;
 const int kHalo = kMax + 1;
@@ -108,11 +107,12 @@ float murRowCell(const int s, const int c, const int gx0, const int inSlot, cons
   return murValue(hIn, inNew, heights[s - 1][edgeSlot][c], edgeFactor, coefficient);
 }
 
-// Level n's value of four, n = 1..4: selects, since lavapipe runs every case of a branch (masked).
-float pick(int n, float one, float two, float three, float four) {
-  const float threeOrFour = n == 3 ? three : four;
-  const float twoOrMore = n == 2 ? two : threeOrFour;
-  return n == 1 ? one : twoOrMore;
+// Level n's height in window slot `slot` of column c, n = 0..kMax: selects, since lavapipe runs every
+// case of a branch (masked). The levels above kLevels stay 0 and are never named.
+float levelHeight(int n, const int slot, const int c) {
+  float value = heights[0][slot][c];
+  [[unroll]] for (int s = 1; s <= kMax; ++s) value = n == s ? heights[s][slot][c] : value;
+  return value;
 }
 
 // Level s's row r - s (see main).
@@ -242,24 +242,26 @@ void main() {
 
     advanceLevel(1, r, gx0, useFactors);
     if (kLevels >= 2) advanceLevel(2, r, gx0, useFactors);
-#ifndef GLINT_WAVE_BLOCK_TWO_LEVELS
+#if GLINT_WAVE_BLOCK_LEVELS >= 4
     if (kLevels >= 3) advanceLevel(3, r, gx0, useFactors);
     if (kLevels >= 4) advanceLevel(4, r, gx0, useFactors);
 #endif
+#if GLINT_WAVE_BLOCK_LEVELS >= 8
+    if (kLevels >= 5) advanceLevel(5, r, gx0, useFactors);
+    if (kLevels >= 6) advanceLevel(6, r, gx0, useFactors);
+    if (kLevels >= 7) advanceLevel(7, r, gx0, useFactors);
+    if (kLevels >= 8) advanceLevel(8, r, gx0, useFactors);
+#endif
 
     // Level `substeps`'s middle row is finished (the slopes need the row after it). Every level is
-    // computed whatever `substeps` is (a branch would not save the work on lavapipe, see pick); the
+    // computed whatever `substeps` is (a branch would not save the work on lavapipe, see levelHeight); the
     // stores take the level that `substeps` names.
     const int ro = r - substeps - 1;
     if (ro >= y0 && ro <= lastRow) {
       // Row ro at that level, with a column beyond the strip on each side for the slopes, and h_prev.
       float done[kLoaded], donePrev[kLoaded];
-      [[unroll]] for (int c = kHalo - 1; c <= kHalo + kStrip; ++c)
-        done[c] = pick(substeps, heights[1][1][c], heights[2][1][c], heights[kLevel3][1][c],
-                       heights[kLevel4][1][c]);
-      [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c)
-        donePrev[c] = pick(substeps, heights[0][0][c], heights[1][0][c], heights[2][0][c],
-                           heights[kLevel3][0][c]);
+      [[unroll]] for (int c = kHalo - 1; c <= kHalo + kStrip; ++c) done[c] = levelHeight(substeps, 1, c);
+      [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c) donePrev[c] = levelHeight(substeps - 1, 0, c);
       [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c) {
         const int gx = gx0 + c;
         if (gx < kWidth) {
@@ -277,10 +279,8 @@ void main() {
             const float hc = clean(done[c]);
             float left = clean(done[c - 1]);
             float right = clean(done[c + 1]);
-            float down = clean(pick(substeps, heights[1][0][c], heights[2][0][c], heights[kLevel3][0][c],
-                                    heights[kLevel4][0][c]));
-            float up = clean(pick(substeps, heights[1][2][c], heights[2][2][c], heights[kLevel3][2][c],
-                                  heights[kLevel4][2][c]));
+            float down = clean(levelHeight(substeps, 0, c));
+            float up = clean(levelHeight(substeps, 2, c));
             edgeRule(gx, ro, hc, left, right, down, up);
             imageStore(surface, ivec2(gx, ro), surfaceTexel(hc, left, right, down, up, clean(donePrev[c])));
           }

@@ -2,5 +2,5 @@
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_control_flow_attributes : require
 #define GLINT_WAVE_NO_ABSORBING
-#define GLINT_WAVE_BLOCK_TWO_LEVELS
+#define GLINT_WAVE_BLOCK_LEVELS 2
 #include "wave_step_blocked.glsl"

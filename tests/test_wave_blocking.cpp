@@ -156,6 +156,8 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit, every boundary
   };
   for (WaveBlockedKernel kernel : {WaveBlockedKernel::registerStrips, WaveBlockedKernel::sharedTiles})
     for (const Setup& setup : setups) compare(setup, 4, kernel);
+  // The strips' eight-level builds (a 9-cell halo), at their largest limit.
+  for (const Setup& setup : setups) compare(setup, 8, WaveBlockedKernel::registerStrips);
 }
 
 TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles, drops, a body and blending", "[wave]") {
@@ -177,6 +179,9 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
     for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps, kernel);
   }
   compare(setups[1], 2, WaveBlockedKernel::registerStrips);
+  // The eight-level builds: every set-up at 8, and at 5, where the build computes fewer levels than it has.
+  for (const Setup& setup : setups) compare(setup, 8, WaveBlockedKernel::registerStrips);
+  compare(setups[3], 5, WaveBlockedKernel::registerStrips);
 }
 
 TEST_CASE("blocked steps equal one step per dispatch bit for bit on grids smaller than a strip or a tile", "[wave]") {
@@ -194,4 +199,5 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit on grids smalle
   for (WaveBlockedKernel kernel : {WaveBlockedKernel::registerStrips, WaveBlockedKernel::sharedTiles})
     for (const Setup& setup : setups) compare(setup, 4, kernel);
   compare(setups[2], 2, WaveBlockedKernel::registerStrips);
+  for (const Setup& setup : setups) compare(setup, 8, WaveBlockedKernel::registerStrips);
 }

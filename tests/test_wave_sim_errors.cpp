@@ -165,8 +165,13 @@ TEST_CASE("WaveSim rejects bad descriptions with messages that name the field an
   desc.maxStepsPerFrame = 0;
   expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.maxStepsPerFrame = 0"});
   desc = {};
+  desc.substepsPerDispatch = 9;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.substepsPerDispatch = 9", "0 (automatic) to 8"});
+  desc = {};
   desc.substepsPerDispatch = 5;
-  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.substepsPerDispatch = 5", "0 (automatic) to 4"});
+  desc.blockedKernel = WaveBlockedKernel::sharedTiles;
+  expectError(desc, ErrorCode::invalidArgument,
+              {"WaveSimDesc.substepsPerDispatch = 5 with blockedKernel = sharedTiles", "at most 4 steps a dispatch"});
   desc = {};
   desc.blendFormat = VK_FORMAT_R8_UNORM;
   expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.blendFormat = 9"});

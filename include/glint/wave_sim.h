@@ -35,7 +35,7 @@
 //   5. publishes the surface (when anything changed) and leaves it in WaveSimDesc::publishedState; with
 //      blocking the last step dispatch does it (the surface is in GENERAL during the step dispatches);
 //   6. copies the non-finite counter into this frame's slot of a host-visible ring.
-// The seed's frame (two steps, a moving body, drops) is one dispatch with blocking (2..4), four without.
+// The seed's frame (two steps, a moving body, drops) is one dispatch with blocking (2..8), four without.
 // It clobbers the compute pipeline binding, compute descriptor set 0 and the compute push constants.
 //
 // Published encoding, chosen so that one bilinear fetch in the vertex stage gives everything:
@@ -59,7 +59,7 @@
 
 namespace glint {
 
-// The blocked step's kernel (WaveSimDesc::substepsPerDispatch 2..4). Both give the one-step path's
+// The blocked step's kernel (WaveSimDesc::substepsPerDispatch 2..8, the tiles 2..4). Both give the one-step path's
 // results bit for bit (on a GPU, registerStrips only where the driver evaluates a fused multiply-add as
 // a multiply and an add, as lavapipe does: see below); they differ in where the cells live between
 // substeps. Figures: README,
@@ -67,17 +67,20 @@ namespace glint {
 // RADV_FORCE_FAMILY, which runs nothing).
 enum class WaveBlockedKernel : uint32_t {
   // registerStrips on a CPU device (VK_PHYSICAL_DEVICE_TYPE_CPU, such as lavapipe); sharedTiles on any
-  // other device that has the 21168 bytes of compute shared memory the tiles take, else registerStrips.
+  // other device that has the 21168 bytes of compute shared memory the tiles take, for a limit of at
+  // most 4; else registerStrips.
   automatic = 0,
-  // Each invocation advances a strip of 16 x 64 cells in registers, loading it once with a halo of 5
-  // cells on each side. Made for CPU devices: on lavapipe it runs at 0.9-1.8 times the bare stencil at
-  // 4 steps a dispatch from 512^2 up, and its pipeline takes 56-77 ms to create. On a GPU its windows (several
-  // hundred floats an invocation) spill: for NAVI21 it takes all 256 VGPRs and 1446 scratch accesses.
+  // Each invocation advances a strip of 16 x 64 cells in registers, loading it once with a halo of one
+  // cell more than the steps its build can take on each side (builds of 2, 4 and 8 levels: the fewest
+  // that cover the limit). Made for CPU devices: on lavapipe, from 512^2 up, it runs at 1.0-2.8 times
+  // the bare stencil at 4 steps a dispatch (as the machine's state goes) and 1.7-3.5 at 8 (in a slow
+  // state), and its pipeline takes 56-77 ms to create with 4 levels, about 2.7 times that with 8. On a GPU its windows (several hundred floats an
+  // invocation) spill: for NAVI21 the four-level build takes all 256 VGPRs and 1446 scratch accesses.
   // Its arithmetic loses `precise` in spirv-opt's loop unrolling (SPIRV-Tools 2023.1 drops decorations
   // from unrolled copies), after which spirv-opt fuses some multiplies into adds (GLSL.std.450 Fma).
   registerStrips = 1,
-  // Each 16 x 16 workgroup advances a 32 x 32 tile in shared memory (21168 bytes), loaded with a halo
-  // of up to 5 cells: the usual GPU form, 17 VGPRs and no scratch for NAVI21 (as the one-step pass),
+  // Each 16 x 16 workgroup advances a 32 x 32 tile in shared memory (21168 bytes) by up to 4 steps,
+  // loaded with a halo of up to 5 cells: the usual GPU form, 17 VGPRs and no scratch for NAVI21 (as the one-step pass),
   // and quick to create. On lavapipe, where each shared-memory access is a loop over the lanes, it
   // runs at 0.15-0.23 of the bare stencil. GPU speed is unmeasured.
   sharedTiles = 2,
@@ -132,13 +135,15 @@ struct WaveSimDesc {
   // device: on lavapipe the register strips are slow to create (56-77 ms, against 11-13 ms for all of
   // the one-step path's pipelines), which an engine should choose to pay, and the tiles are slow to
   // run; GPUs are unmeasured. 1: one dispatch per step (two height images).
-  // 2..4: the blocked step (blockedKernel) advances the grid that many steps a dispatch and writes it to
-  // a second pair of height images (two more R32F images, 8 bytes per cell; the pair stateImages()
-  // names alternates). With the register strips on lavapipe that is about 0.9-1.8 times the bare
-  // stencil's cells per second at 4 steps a dispatch from 512^2 up (1.5-2.2 at 128^2; glint-bench),
-  // about what the one-step path reaches (1.2-1.4); a strip dispatch costs the same for any step count
-  // up to this limit, so 4 pays best there. One dispatch a frame also keeps a small grid's frame short
-  // on lavapipe, where each dispatch after a long draw starts cold. GPUs are unmeasured.
+  // 2..8 (2..4 with the shared tiles): the blocked step (blockedKernel) advances the grid that many
+  // steps a dispatch and writes it to a second pair of height images (two more R32F images, 8 bytes per
+  // cell; the pair stateImages() names alternates). With the register strips on lavapipe, from 512^2
+  // up, that is 1.0-2.8 times the bare stencil's cells per second at 4 steps a dispatch and 1.7-3.5 at 8
+  // (glint-bench; the ratio moves with the machine's state), against 1.2-1.4 for the one-step path; a strip dispatch costs about the same for
+  // any step count up to its build's levels (2, 4 or 8), so those limits pay best, and 8 best of all
+  // for large grids, at about 2.7 times the four-level build's time to create. One dispatch a frame
+  // also keeps a small grid's frame short on lavapipe, where each dispatch after a long draw starts
+  // cold. GPUs are unmeasured.
   // Every boundary mode, obstacles, damping and disturbances work either way, and the results are the
   // same bit for bit (tests/test_wave_blocking.cpp: tolerance 0): each cell is computed by the same
   // operations in the same order, and cells beyond an edge are supplied by the edge rule (periodic: the
@@ -146,9 +151,10 @@ struct WaveSimDesc {
   // length. Only the pipelines a description needs are compiled: one step pipeline with blocking;
   // without it, one with a sponge edge and two otherwise (with and without obstacles).
   uint32_t substepsPerDispatch = 0;
-  // Which blocked kernel runs when substepsPerDispatch is 2..4 (unused otherwise, but still checked to
+  // Which blocked kernel runs when substepsPerDispatch is 2..8 (unused otherwise, but still checked to
   // be one of the three values). sharedTiles with blocking on a device without 21168 bytes of compute
-  // shared memory fails with ErrorCode::missingFeature.
+  // shared memory fails with ErrorCode::missingFeature, and with a limit above 4 with
+  // ErrorCode::invalidArgument.
   WaveBlockedKernel blockedKernel = WaveBlockedKernel::automatic;
 };
 
