@@ -2,8 +2,8 @@
 // none of Mur's edge code (see kAbsXMin). GLINT_WAVE_BLOCK_LEVELS: the most steps a dispatch of this
 // build advances, 2, 4 (the default) or kWaveMaxSubsteps = 8. The halo is one cell more than that, so a
 // build with fewer levels has less code to create and fewer cells to load a row; lavapipe creates the
-// eight-level build in about twice the time of the four-level one, and it runs faster per step, since
-// its loads and stores are paid once per 8 steps (examples/bench/README.md, 2026-12-20).
+// eight-level build in about 2.7 times the time of the four-level one, and it runs faster per step,
+// since its loads and stores are paid once per 8 steps (examples/bench/README.md, 2026-12-20).
 #ifndef GLINT_WAVE_STEP_BLOCKED_GLSL
 #define GLINT_WAVE_STEP_BLOCKED_GLSL
 
@@ -240,6 +240,9 @@ void main() {
       factors[0][c] = factor[c];
     }
 
+    // One call a level, not a loop over s: advanceLevel's loops are bounded by s, and spirv-opt does not
+    // unroll a loop whose bound depends on an outer loop's variable. The #if keeps a build's array
+    // indices within its levels; kLevels drops the levels above the pipeline's limit.
     advanceLevel(1, r, gx0, useFactors);
     if (kLevels >= 2) advanceLevel(2, r, gx0, useFactors);
 #if GLINT_WAVE_BLOCK_LEVELS >= 4

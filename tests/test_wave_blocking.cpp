@@ -168,12 +168,12 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
       {"no blend, reflective", WaveEdges::all(WaveBoundary::reflective), true, false},
       {"everything, mixed", {WaveBoundary::sponge, WaveBoundary::absorbing, WaveBoundary::reflective, WaveBoundary::fixed}, true, true},
   };
-  // Every set-up at the largest limit; the smaller limits (for the strips, the pipeline's level count is a
+  // Every set-up at a limit of 4; the smaller limits (for the strips, the pipeline's level count is a
   // specialization constant, and a limit of 2 has its own two-level builds; for the tiles, they bring
   // dispatches of 1 and 2 steps that do not publish) with the set-up that has every kind of edge, and
-  // the strips' two-level build without Mur's edges with the periodic one. Each strip pipeline costs
-  // about 60 ms to create on lavapipe, and several times that to compile on a machine whose shader cache
-  // is cold; a tile pipeline about 15 ms.
+  // the strips' two-level build without Mur's edges with the periodic one. Each four-level strip
+  // pipeline costs about 60 ms to create on lavapipe (an eight-level one about 2.7 times that), and
+  // several times that to compile on a machine whose shader cache is cold; a tile pipeline about 15 ms.
   for (WaveBlockedKernel kernel : {WaveBlockedKernel::registerStrips, WaveBlockedKernel::sharedTiles}) {
     for (const Setup& setup : setups) compare(setup, 4, kernel);
     for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps, kernel);

@@ -59,8 +59,8 @@
 
 namespace glint {
 
-// The blocked step's kernel (WaveSimDesc::substepsPerDispatch 2..8, the tiles 2..4). Both give the one-step path's
-// results bit for bit (on a GPU, registerStrips only where the driver evaluates a fused multiply-add as
+// The blocked step's kernel (WaveSimDesc::substepsPerDispatch 2..8, the tiles 2..4). Both give the
+// one-step path's results bit for bit (on a GPU, registerStrips only where the driver evaluates a fused multiply-add as
 // a multiply and an add, as lavapipe does: see below); they differ in where the cells live between
 // substeps. Figures: README,
 // Performance (lavapipe timed with glint-bench; RADV's NAVI21 compiled through Mesa's null device,
@@ -74,14 +74,15 @@ enum class WaveBlockedKernel : uint32_t {
   // cell more than the steps its build can take on each side (builds of 2, 4 and 8 levels: the fewest
   // that cover the limit). Made for CPU devices: on lavapipe, from 512^2 up, it runs at 1.0-2.8 times
   // the bare stencil at 4 steps a dispatch (as the machine's state goes) and 1.7-3.5 at 8 (in a slow
-  // state), and its pipeline takes 56-77 ms to create with 4 levels, about 2.7 times that with 8. On a GPU its windows (several hundred floats an
-  // invocation) spill: for NAVI21 the four-level build takes all 256 VGPRs and 1446 scratch accesses.
+  // state), and its pipeline takes 56-77 ms to create with 4 levels, about 2.7 times that with 8. On a
+  // GPU its windows (several hundred floats an invocation) spill: for NAVI21 the four-level build takes
+  // all 256 VGPRs and 1446 scratch accesses.
   // Its arithmetic loses `precise` in spirv-opt's loop unrolling (SPIRV-Tools 2023.1 drops decorations
   // from unrolled copies), after which spirv-opt fuses some multiplies into adds (GLSL.std.450 Fma).
   registerStrips = 1,
   // Each 16 x 16 workgroup advances a 32 x 32 tile in shared memory (21168 bytes) by up to 4 steps,
-  // loaded with a halo of up to 5 cells: the usual GPU form, 17 VGPRs and no scratch for NAVI21 (as the one-step pass),
-  // and quick to create. On lavapipe, where each shared-memory access is a loop over the lanes, it
+  // loaded with a halo of up to 5 cells: the usual GPU form, 17 VGPRs and no scratch for NAVI21 (as the
+  // one-step pass), and quick to create. On lavapipe, where each shared-memory access is a loop over the lanes, it
   // runs at 0.15-0.23 of the bare stencil. GPU speed is unmeasured.
   sharedTiles = 2,
 };
@@ -139,9 +140,10 @@ struct WaveSimDesc {
   // steps a dispatch and writes it to a second pair of height images (two more R32F images, 8 bytes per
   // cell; the pair stateImages() names alternates). With the register strips on lavapipe, from 512^2
   // up, that is 1.0-2.8 times the bare stencil's cells per second at 4 steps a dispatch and 1.7-3.5 at 8
-  // (glint-bench; the ratio moves with the machine's state), against 1.2-1.4 for the one-step path; a strip dispatch costs about the same for
-  // any step count up to its build's levels (2, 4 or 8), so those limits pay best, and 8 best of all
-  // for large grids, at about 2.7 times the four-level build's time to create. One dispatch a frame
+  // (glint-bench; the ratio moves with the machine's state), against 1.2-1.4 for the one-step path. A
+  // strip dispatch costs about the same for any step count up to its build's levels (2, 4 or 8), so
+  // those limits pay best, and 8 best of all for large grids, at about 2.7 times the four-level build's
+  // time to create. One dispatch a frame
   // also keeps a small grid's frame short on lavapipe, where each dispatch after a long draw starts
   // cold. GPUs are unmeasured.
   // Every boundary mode, obstacles, damping and disturbances work either way, and the results are the
