@@ -33,6 +33,8 @@ endif()
 find_package(Vulkan 1.3 REQUIRED COMPONENTS glslangValidator)
 find_program(GLINT_SPIRV_OPT spirv-opt REQUIRED)
 find_program(GLINT_SPIRV_VAL spirv-val REQUIRED)
+set(GLINT_SPIRV_CACHE_DIR "" CACHE PATH
+    "Directory that keeps spirv-opt's output by the hash of its input, shared between build trees (empty: none)")
 find_package(glm REQUIRED)
 
 include(GlintShaders)

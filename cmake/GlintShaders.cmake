@@ -9,6 +9,9 @@
 # fuse or order arithmetic differently, and results stay within the tests' tolerances (the pond's frames
 # moved by at most 1 in 255).
 # glslangValidator writes a depfile, so a change to any #included file rebuilds the shader.
+# GLINT_SPIRV_CACHE_DIR (empty: off; the presets set build/spirv-cache) keeps spirv-opt's output by the
+# hash of its input, so build trees that compile the same shaders optimize each only once
+# (cmake/OptimizeSpirv.cmake).
 # <name> becomes an INTERFACE target whose include directory holds the generated headers.
 function(glint_embed_shaders)
   cmake_parse_arguments(ARG "" "TARGET;NAMESPACE" "SOURCES;INCLUDE_DIRS" ${ARGN})
@@ -31,11 +34,12 @@ function(glint_embed_shaders)
       OUTPUT ${header}
       COMMAND Vulkan::glslangValidator --quiet -V --target-env vulkan1.3 ${include_flags}
               --depfile ${spv}.d -o ${spv} ${src_abs}
-      COMMAND ${GLINT_SPIRV_OPT} -O --target-env=vulkan1.3 ${spv} -o ${spv}
+      COMMAND ${CMAKE_COMMAND} -DSPIRV_OPT=${GLINT_SPIRV_OPT} -DINPUT=${spv} -DCACHE_DIR=${GLINT_SPIRV_CACHE_DIR}
+              -P ${PROJECT_SOURCE_DIR}/cmake/OptimizeSpirv.cmake
       COMMAND ${GLINT_SPIRV_VAL} --target-env vulkan1.3 ${spv}
       COMMAND ${CMAKE_COMMAND} -DINPUT=${spv} -DOUTPUT=${header} -DSYMBOL=${symbol}
               -DNAMESPACE=${ARG_NAMESPACE} -P ${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake
-      DEPENDS ${src_abs} ${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake
+      DEPENDS ${src_abs} ${PROJECT_SOURCE_DIR}/cmake/OptimizeSpirv.cmake ${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake
       DEPFILE ${spv}.d
       COMMENT "Compiling and embedding ${src}"
       VERBATIM)

@@ -31,6 +31,9 @@ add_executable(glint-tests
   test_wave_soak.cpp
 )
 target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})
+# Catch2 2.13 is header-only, and the runner compiles all of it: about a minute at -O2 here, under half
+# that at -O0. Both test binaries share main.cpp; the tests themselves keep the build type's flags.
+set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS -O0)
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(glint-tests PRIVATE VK_NO_PROTOTYPES CATCH_CONFIG_DISABLE_EXCEPTIONS
                                                GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
@@ -86,6 +89,7 @@ add_test(NAME consumer.add_subdirectory
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBINARY_DIR=${GLINT_CONSUMER_DIR}/add_subdirectory
     -DGLINT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DMODE=add_subdirectory -DGENERATOR=${CMAKE_GENERATOR}
+    -DSPIRV_CACHE_DIR=${GLINT_SPIRV_CACHE_DIR}
     -DSANITIZER_SOURCES=${GLINT_CONSUMER_SANITIZER_SOURCES} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
                      FAIL_REGULAR_EXPRESSION "validation (error|warning)")

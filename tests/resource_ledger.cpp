@@ -16,14 +16,7 @@
 #include <unordered_map>
 #include <utility>
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define GLINT_TEST_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define GLINT_TEST_ASAN 1
-#endif
+#include "sanitizer_build.h"
 #ifdef GLINT_TEST_ASAN
 #include <sanitizer/allocator_interface.h>
 #endif

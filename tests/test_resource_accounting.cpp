@@ -19,6 +19,7 @@
 
 #include "gpu.h"
 #include "reliability_objects.h"
+#include "sanitizer_build.h"
 #include "resources.h"
 #include "self_test_kernel.h"
 #include "vulkan_functions.h"
@@ -27,23 +28,10 @@ using namespace glint;
 
 namespace {
 
-#if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define GLINT_ACCOUNTING_ASAN 1
-#endif
-#endif
-#if defined(__SANITIZE_ADDRESS__)
-#define GLINT_ACCOUNTING_ASAN 1
-#endif
-
 // A thousand in the default build. The sanitizer build (Debug, every allocation tracked) runs a tenth
 // of each count, at least 10: there LeakSanitizer checks every allocation at exit as well, and a
 // thousand WaveSim cycles alone took longer than the test timeout of 600 s.
-#ifdef GLINT_ACCOUNTING_ASAN
-constexpr uint32_t kScale = 10;
-#else
-constexpr uint32_t kScale = 1;
-#endif
+constexpr uint32_t kScale = test::kSanitizerBuild ? 10 : 1;
 constexpr uint32_t scaled(uint32_t cycles) { return cycles / kScale > 10 ? cycles / kScale : 10; }
 constexpr uint32_t kCycles = scaled(1000);
 // glint's objects that compile several pipelines are slower to cycle; where a thousand would take

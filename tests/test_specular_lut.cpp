@@ -14,6 +14,7 @@
 #include "gpu.h"
 #include "pipelines.h"
 #include "resources.h"
+#include "sanitizer_build.h"
 #include "shader_interface.h"
 #include "sync.h"
 
@@ -130,10 +131,14 @@ TEST_CASE("roundToHalf rounds to nearest even or toward zero, the two conversion
 }
 
 TEST_CASE("the warped layout at 128 x 128 stays under 1e-3 for every exponent from 1 to 512", "[specular_lut]") {
-  // Exponents 2^(k/4), k = 0..36, and some in between: every quarter octave from 1 to 512.
+  // Exponents 2^(k/4), k = 0..36, and some in between: every quarter octave from 1 to 512. The sanitizer
+  // build (Debug, every access checked) takes every octave only: the same code on the same table sizes,
+  // where the whole sweep took two minutes (the default build checks every figure).
   std::vector<float> exponents;
-  for (int k = 0; k <= 36; ++k) exponents.push_back(std::exp2(float(k) / 4.0f));
-  for (float s : {5.0f, 12.0f, 40.0f, 100.0f, 300.0f}) exponents.push_back(s);
+  const int quarterOctaves = test::kSanitizerBuild ? 4 : 1;
+  for (int k = 0; k <= 36; k += quarterOctaves) exponents.push_back(std::exp2(float(k) / 4.0f));
+  if (!test::kSanitizerBuild)
+    for (float s : {5.0f, 12.0f, 40.0f, 100.0f, 300.0f}) exponents.push_back(s);
   for (float s : exponents) {
     std::vector<float> table = reference::bakeTable(SpecularLutLayout::warped, 128, 128, s);
     const reference::LookupError full = reference::measureLookupError(SpecularLutLayout::warped, table, 128, 128, s, 4);
@@ -159,7 +164,10 @@ TEST_CASE("the documented error figures are what the reference measures", "[spec
       {64, 7.348e-2, 3.426e-4, 6.786e-5, 1.324e-5},  {128, 9.531e-2, 4.414e-4, 6.856e-5, 1.278e-5},
       {256, 2.072e-1, 7.328e-4, 6.830e-5, 1.250e-5}, {512, 4.127e-1, 1.386e-3, 6.856e-5, 1.227e-5},
   };
-  for (const Row& row : {rows[0], rows[2], rows[4], rows[7]}) {
+  // Four of the rows; the sanitizer build checks the two ends only (the same code, half the time).
+  std::vector<Row> checked = {rows[0], rows[2], rows[4], rows[7]};
+  if (test::kSanitizerBuild) checked = {rows[0], rows[7]};
+  for (const Row& row : checked) {
     INFO("s = " << row.s);
     const std::vector<float> seed = reference::bakeTable(SpecularLutLayout::seed, 128, 128, row.s);
     const std::vector<float> warped = reference::bakeTable(SpecularLutLayout::warped, 128, 128, row.s);

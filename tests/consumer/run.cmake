@@ -1,5 +1,5 @@
 # cmake -DSOURCE_DIR= -DBINARY_DIR= -DMODE=find_package|add_subdirectory [-DPREFIX=] [-DGLINT_SOURCE_DIR=]
-#       [-DSANITIZER_SOURCES=] -DGENERATOR= -P run.cmake
+#       [-DSANITIZER_SOURCES=] [-DSPIRV_CACHE_DIR=] -DGENERATOR= -P run.cmake
 # Configures, builds and runs the consumer project; fails on the first step that fails. SANITIZER_SOURCES:
 # what the sanitizer build links into every executable (tests/sanitizers/sanitizers.cmake), empty otherwise.
 file(REMOVE_RECURSE ${BINARY_DIR})
@@ -8,7 +8,8 @@ set(args -S ${SOURCE_DIR} -B ${BINARY_DIR} -G ${GENERATOR} -DGLINT_CONSUMER_MODE
 if(MODE STREQUAL "find_package")
   list(APPEND args -DCMAKE_PREFIX_PATH=${PREFIX})
 else()
-  list(APPEND args -DGLINT_SOURCE_DIR=${GLINT_SOURCE_DIR})
+  # The parent build's spirv-opt cache, if it has one: the subproject compiles the same shaders.
+  list(APPEND args -DGLINT_SOURCE_DIR=${GLINT_SOURCE_DIR} "-DGLINT_SPIRV_CACHE_DIR=${SPIRV_CACHE_DIR}")
 endif()
 foreach(step IN ITEMS configure build run)
   if(step STREQUAL "configure")
