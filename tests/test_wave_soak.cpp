@@ -20,7 +20,11 @@
 // 8 drops within 120 steps, each holding 0.189 over 15,203 open cells) that is 9.9e-5 height units. A
 // run measured 1.7e-5 at worst over ten checkpoints (README: Reliability checks); a drift of 1e-10 per
 // step, a leak of the guard or a volume error in the boat's moves would each break the bound.
-// 1,000 steps per command buffer: about 130 s on lavapipe here (idle, 2 threads).
+// 1,000 steps per command buffer, 8 a dispatch: the blocked register strips, bit-equal to one step a
+// dispatch in every set-up (test_wave_blocking.cpp), and lavapipe's fastest path. 50,000 steps took
+// 9.8 s here against 19.5 s at one step a dispatch (a slow state of the machine); the one-step pass has
+// its own long run (test_wave_oracles.cpp: 100,000 steps at k = 0.49). The soak now also runs the
+// blocked kernel's non-finite guard a million steps long.
 #include <glint/wave_sim.h>
 
 #include <catch2/catch.hpp>
@@ -30,6 +34,7 @@
 #include <vector>
 
 #include "gpu.h"
+#include "shader_interface.h"
 #include "wave_test_support.h"
 
 using namespace glint;
@@ -109,6 +114,7 @@ TEST_CASE("a million WaveSim steps with rain, a boat and obstacles stay finite, 
   desc.maxDropsPerFrame = 2 * kPairsPerFrame;
   desc.maxBodies = 1;
   desc.framesInFlight = kFramesInFlight;
+  desc.substepsPerDispatch = gpu::kWaveMaxSubsteps;
   Result<WaveSim> created = WaveSim::create(test::context(), desc);
   GLINT_REQUIRE_OK(created);
   WaveSim& sim = created.value();
