@@ -365,7 +365,7 @@ struct StartupFigures {
 };
 
 // plain and full run one step per dispatch (substepsPerDispatch = 1); `blocked` is the full set-up
-// with temporal blocking (substepsPerDispatch as given, 0: WaveSim's automatic choice).
+// with temporal blocking (substepsPerDispatch as given: --substeps, else the blocked kernel's most).
 glint::WaveSimDesc benchWaveDesc(uint32_t size, bool full, uint32_t substeps = 1,
                                  glint::WaveBlockedKernel kernel = glint::WaveBlockedKernel::automatic) {
   glint::WaveSimDesc desc;
@@ -421,6 +421,11 @@ int main(int argc, char** argv) {
   const Kernel blockedKernel = options.blockedKernel == "strips"  ? Kernel::registerStrips
                                : options.blockedKernel == "tiles" ? Kernel::sharedTiles
                                                                   : Kernel::automatic;
+  // The blocked column shows temporal blocking: without --substeps, the most steps a dispatch its kernel
+  // takes (automatic would be one step a dispatch, the full column again).
+  const uint32_t blockedSubsteps = substeps != 0                       ? substeps
+                                   : blockedKernel == Kernel::sharedTiles ? glint::kWaveTilesMaxSubstepsPerDispatch
+                                                                          : glint::kWaveMaxSubstepsPerDispatch;
   const bool timeWater = only == "all";
   if (runs == 0) runs = quick ? 3 : 7;
   if (frames == 0) frames = quick ? 8 : 60;
@@ -568,9 +573,9 @@ int main(int argc, char** argv) {
                    jsonString(glibcTunables).c_str());
       std::fprintf(file,
                    "  \"substeps_per_dispatch\": %u,\n  \"blocked_kernel\": %s,\n  \"substeps_per_dispatch_used\": %u,\n"
-                   "  \"blocked_kernel_used\": %s,\n",
+                   "  \"blocked_kernel_used\": %s,\n  \"blocked_substeps_per_dispatch\": %u,\n",
                    substeps, jsonString(options.blockedKernel).c_str(), startup.substepsUsed,
-                   jsonString(startup.blockedKernelUsed).c_str());
+                   jsonString(startup.blockedKernelUsed).c_str(), blockedSubsteps);
       return file;
     };
     auto closeJsonWithStartup = [&](std::FILE* file) {
@@ -600,7 +605,11 @@ int main(int argc, char** argv) {
       WaveRow row;
       row.size = size;
       const double cells = double(size) * size;
-      row.gpuSteps = std::max<uint32_t>(2, std::min<uint32_t>(400, uint32_t((1u << 25) / cells)) / stepDivisor);
+      // About 2^25 cell steps a run, but at least 32 steps: with blocking the last dispatch of a run also
+      // publishes the surface (the one-step columns publish outside their interval), and at 2048^2 the
+      // 8 steps a run of 2^25 would be a single dispatch carrying a whole publish.
+      const uint32_t steps = std::clamp<uint32_t>(uint32_t((1u << 25) / cells), 32, 400);
+      row.gpuSteps = std::max<uint32_t>(2, steps / stepDivisor);
       row.cpuSteps = std::max<uint32_t>(1, row.gpuSteps / 8);
       std::printf("WaveSim %u x %u: %u steps per run ...\n", size, size, row.gpuSteps);
       std::fflush(stdout);
@@ -610,7 +619,7 @@ int main(int argc, char** argv) {
       row.waveBytes = liveBytes - before;
       glint::WaveSim full = take(glint::WaveSim::create(context, benchWaveDesc(size, true)), "WaveSim::create");
       glint::WaveSim blocked =
-          take(glint::WaveSim::create(context, benchWaveDesc(size, true, substeps, blockedKernel)), "WaveSim::create");
+          take(glint::WaveSim::create(context, benchWaveDesc(size, true, blockedSubsteps, blockedKernel)), "WaveSim::create");
       take(plain.setState(pattern), "setState");
       take(full.setState(pattern), "setState");
       take(blocked.setState(pattern), "setState");
@@ -840,9 +849,8 @@ int main(int argc, char** argv) {
     // The table.
     std::printf("\nWaveSim step, GPU timestamps, median of %u runs (plain: reflective edges + damping; full: sponge edges, "
                 "obstacles, damping; bare: examples/bench/bench_bare_step.comp; CPU: glint::reference::WaveReference):\n", runs);
-    std::printf("  (plain and full: one step per dispatch; blocked: full with substepsPerDispatch = %u, 0 = automatic, "
-                "blockedKernel %s)\n",
-                substeps, options.blockedKernel.c_str());
+    std::printf("  (plain and full: one step per dispatch; blocked: full with substepsPerDispatch = %u, blockedKernel %s)\n",
+                blockedSubsteps, options.blockedKernel.c_str());
     std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "grid", "steps", "bare", "WaveSim",
                 "full", "blocked", "CPU", "Wave/bare", "full/bare", "blk/bare", "ms/step", "growth", "ns/cell", "B/cell");
     std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "", "", "Mcell/s", "Mcell/s",

@@ -16,7 +16,7 @@ struct BenchOptions {
   bool coldShaderCache = false;  // MESA_SHADER_CACHE_DISABLE=true before the device is created
   bool validation = false;
   uint32_t runs = 0, frames = 0;  // 0: the default for the mode
-  uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column and the pond's
+  uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column, start-up and the pond's
   std::string blockedKernel = "automatic";  // WaveSimDesc::blockedKernel of the blocked column and start-up
   uint32_t startupThreads = 1;    // 2: the start-up objects are created on two threads at once
   std::string only = "all";
@@ -31,7 +31,7 @@ inline ParseOutcome parseBenchArguments(const std::vector<std::string>& argument
       ->check(CLI::Range(1u, 1000u));
   app.add_option("--frames", o.frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
   app.add_flag("--wave-only", o.waveOnly, "time only WaveSim (start-up, steps, the pond frame)");
-  app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column and of the pond's simulation in the pond frame and seed figures (default 0: WaveSim's automatic choice for the blocked column; for the pond, 2 on a CPU device and automatic elsewhere)")
+  app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column, the start-up WaveSim and the pond's simulation in the pond frame and seed figures (default 0: the most the blocked kernel takes for the blocked column, 8, or 4 with --blocked-kernel tiles; WaveSim's automatic choice at start-up; for the pond, 2 on a CPU device and automatic elsewhere)")
       ->check(CLI::Range(0u, 8u));
   app.add_option("--blocked-kernel", o.blockedKernel,
                  "WaveSimDesc.blockedKernel of the blocked column and of the start-up WaveSim: automatic (the default), "

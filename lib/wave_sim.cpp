@@ -29,6 +29,10 @@
 
 namespace glint {
 
+static_assert(kWaveMaxSubstepsPerDispatch == gpu::kWaveMaxSubsteps &&
+                  kWaveTilesMaxSubstepsPerDispatch == gpu::kWaveTileMaxSubsteps,
+              "glint/wave_sim.h's limits are the shaders' (shader_interface.h)");
+
 static_assert(sizeof(gpu::WaveStepConstants) == 32);
 static_assert(sizeof(gpu::WaveDisturbConstants) == 44);
 static_assert(sizeof(gpu::WaveFootprintData) == 32);

@@ -31,7 +31,7 @@ function(require_positive)  # require_positive(<key path...>): a number > 0
   endif()
 endfunction()
 foreach(key device driver lp_num_threads runs quick mesa_shader_cache_disable glibc_tunables substeps_per_dispatch
-            blocked_kernel substeps_per_dispatch_used blocked_kernel_used)
+            blocked_kernel substeps_per_dispatch_used blocked_kernel_used blocked_substeps_per_dispatch)
   require(${key})
 endforeach()
 foreach(key threads context_ms wavesim_ms toksvig_mips_ms specular_lut_ms objects_ms total_ms first_use_ms wavesim_128_bytes
@@ -50,6 +50,13 @@ if(MODE STREQUAL "startup_cold")
   return()
 endif()
 require_positive(timestamp_overhead_ms)
+# Without --substeps the blocked column runs the most steps a dispatch the strips take.
+string(JSON given GET "${json}" substeps_per_dispatch)
+string(JSON kernel GET "${json}" blocked_kernel)
+string(JSON blocked GET "${json}" blocked_substeps_per_dispatch)
+if(given EQUAL 0 AND kernel STREQUAL "automatic" AND NOT blocked EQUAL 8)
+  message(FATAL_ERROR "${OUT}: blocked_substeps_per_dispatch = '${blocked}', expected 8 without --substeps")
+endif()
 string(JSON sizes LENGTH "${json}" wave_step)
 if(NOT sizes EQUAL 5)
   message(FATAL_ERROR "${OUT}: wave_step has ${sizes} entries, expected 5 (128 to 2048)")

@@ -34,7 +34,6 @@
 #include <vector>
 
 #include "gpu.h"
-#include "shader_interface.h"
 #include "wave_test_support.h"
 
 using namespace glint;
@@ -114,7 +113,7 @@ TEST_CASE("a million WaveSim steps with rain, a boat and obstacles stay finite, 
   desc.maxDropsPerFrame = 2 * kPairsPerFrame;
   desc.maxBodies = 1;
   desc.framesInFlight = kFramesInFlight;
-  desc.substepsPerDispatch = gpu::kWaveMaxSubsteps;
+  desc.substepsPerDispatch = kWaveMaxSubstepsPerDispatch;
   Result<WaveSim> created = WaveSim::create(test::context(), desc);
   GLINT_REQUIRE_OK(created);
   WaveSim& sim = created.value();

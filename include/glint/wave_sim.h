@@ -87,6 +87,10 @@ enum class WaveBlockedKernel : uint32_t {
   sharedTiles = 2,
 };
 
+// The largest WaveSimDesc::substepsPerDispatch: the register strips' largest build, and the tiles'.
+inline constexpr uint32_t kWaveMaxSubstepsPerDispatch = 8;
+inline constexpr uint32_t kWaveTilesMaxSubstepsPerDispatch = 4;
+
 struct WaveSimDesc {
   // Grid size in cells, each from 2 to the device's maxImageDimension2D; any size, not only squares
   // or powers of two.
