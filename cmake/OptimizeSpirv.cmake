@@ -14,7 +14,11 @@ if(NOT CACHE_DIR)
   return()
 endif()
 
-execute_process(COMMAND ${SPIRV_OPT} --version OUTPUT_VARIABLE version COMMAND_ERROR_IS_FATAL ANY)
+# SPIRV-Tools 2023.1 prints its version on stderr.
+execute_process(COMMAND ${SPIRV_OPT} --version OUTPUT_VARIABLE version ERROR_VARIABLE version COMMAND_ERROR_IS_FATAL ANY)
+if(NOT version MATCHES "SPIRV-Tools")
+  message(FATAL_ERROR "${SPIRV_OPT} --version printed no SPIRV-Tools version ('${version}'): cannot key the cache")
+endif()
 file(SHA256 ${INPUT} input_hash)
 string(SHA256 tool_hash "${version};${flags}")
 string(SUBSTRING ${tool_hash} 0 16 tool_hash)
