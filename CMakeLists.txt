@@ -35,6 +35,10 @@ find_program(GLINT_SPIRV_OPT spirv-opt REQUIRED)
 find_program(GLINT_SPIRV_VAL spirv-val REQUIRED)
 set(GLINT_SPIRV_CACHE_DIR "" CACHE PATH
     "Directory that keeps spirv-opt's output by the hash of its input, shared between build trees (empty: none)")
+if(GLINT_SPIRV_CACHE_DIR)
+  # A relative path means the same directory from every subdirectory's custom commands.
+  get_filename_component(GLINT_SPIRV_CACHE_DIR "${GLINT_SPIRV_CACHE_DIR}" ABSOLUTE BASE_DIR "${CMAKE_BINARY_DIR}")
+endif()
 find_package(glm REQUIRED)
 
 include(GlintShaders)

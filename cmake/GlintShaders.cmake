@@ -34,9 +34,8 @@ function(glint_embed_shaders)
       OUTPUT ${header}
       COMMAND Vulkan::glslangValidator --quiet -V --target-env vulkan1.3 ${include_flags}
               --depfile ${spv}.d -o ${spv} ${src_abs}
-      COMMAND ${CMAKE_COMMAND} -DSPIRV_OPT=${GLINT_SPIRV_OPT} -DINPUT=${spv} -DCACHE_DIR=${GLINT_SPIRV_CACHE_DIR}
-              -P ${PROJECT_SOURCE_DIR}/cmake/OptimizeSpirv.cmake
-      COMMAND ${GLINT_SPIRV_VAL} --target-env vulkan1.3 ${spv}
+      COMMAND ${CMAKE_COMMAND} -DSPIRV_OPT=${GLINT_SPIRV_OPT} -DSPIRV_VAL=${GLINT_SPIRV_VAL} -DINPUT=${spv}
+              -DCACHE_DIR=${GLINT_SPIRV_CACHE_DIR} -P ${PROJECT_SOURCE_DIR}/cmake/OptimizeSpirv.cmake
       COMMAND ${CMAKE_COMMAND} -DINPUT=${spv} -DOUTPUT=${header} -DSYMBOL=${symbol}
               -DNAMESPACE=${ARG_NAMESPACE} -P ${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake
       DEPENDS ${src_abs} ${PROJECT_SOURCE_DIR}/cmake/OptimizeSpirv.cmake ${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake

@@ -1,23 +1,34 @@
-# cmake -DSPIRV_OPT=<spirv-opt> -DINPUT=x.spv [-DCACHE_DIR=<dir>] -P OptimizeSpirv.cmake
-# Runs `spirv-opt -O --target-env=vulkan1.3` on INPUT in place. With CACHE_DIR, the result is kept there
-# under a name made from the SHA-256 of the input and of the spirv-opt version and flags, and a later run
-# on the same input (another build tree, a reconfigure) copies it instead of optimizing again: the
-# eight-level register strips alone take spirv-opt about a minute. An entry is written under a temporary
-# name and renamed into place, so build trees that share the directory never read half an entry.
-if(NOT SPIRV_OPT OR NOT INPUT)
-  message(FATAL_ERROR "OptimizeSpirv.cmake needs -DSPIRV_OPT=<spirv-opt> and -DINPUT=<file.spv>")
+# cmake -DSPIRV_OPT=<spirv-opt> -DSPIRV_VAL=<spirv-val> -DINPUT=x.spv [-DCACHE_DIR=<dir>] -P OptimizeSpirv.cmake
+# Runs `spirv-opt -O --target-env=vulkan1.3` on INPUT in place, then checks the result with spirv-val.
+# With CACHE_DIR, the checked result is kept there under a name made from the SHA-256 of the input and
+# of the spirv-opt version and flags, and a later run on the same input (another build tree, a
+# reconfigure) copies it instead of optimizing again: the eight-level register strips alone take
+# spirv-opt about a minute. An entry is written under a temporary name and renamed into place, so build
+# trees that share the directory never read half an entry. The cache only saves time: when it cannot
+# be keyed or written, the shader is optimized as without it, with a warning. Nothing prunes it; entries
+# are a few hundred KB at most, and deleting the directory is always safe.
+if(NOT SPIRV_OPT OR NOT SPIRV_VAL OR NOT INPUT)
+  message(FATAL_ERROR "OptimizeSpirv.cmake needs -DSPIRV_OPT=<spirv-opt>, -DSPIRV_VAL=<spirv-val> and -DINPUT=<file.spv>")
 endif()
 set(flags -O --target-env=vulkan1.3)
 
-if(NOT CACHE_DIR)
+function(optimize_and_check)
   execute_process(COMMAND ${SPIRV_OPT} ${flags} ${INPUT} -o ${INPUT} COMMAND_ERROR_IS_FATAL ANY)
+  execute_process(COMMAND ${SPIRV_VAL} --target-env vulkan1.3 ${INPUT} COMMAND_ERROR_IS_FATAL ANY)
+endfunction()
+
+if(NOT CACHE_DIR)
+  optimize_and_check()
   return()
 endif()
 
 # SPIRV-Tools 2023.1 prints its version on stderr.
-execute_process(COMMAND ${SPIRV_OPT} --version OUTPUT_VARIABLE version ERROR_VARIABLE version COMMAND_ERROR_IS_FATAL ANY)
+execute_process(COMMAND ${SPIRV_OPT} --version OUTPUT_VARIABLE version ERROR_VARIABLE version)
 if(NOT version MATCHES "SPIRV-Tools")
-  message(FATAL_ERROR "${SPIRV_OPT} --version printed no SPIRV-Tools version ('${version}'): cannot key the cache")
+  message(WARNING "${SPIRV_OPT} --version printed no SPIRV-Tools version ('${version}'): ${INPUT} is optimized "
+                  "without the cache in ${CACHE_DIR}")
+  optimize_and_check()
+  return()
 endif()
 file(SHA256 ${INPUT} input_hash)
 string(SHA256 tool_hash "${version};${flags}")
@@ -26,11 +37,18 @@ set(entry ${CACHE_DIR}/${input_hash}-${tool_hash}.spv)
 
 if(EXISTS ${entry})
   file(COPY_FILE ${entry} ${INPUT})
+  execute_process(COMMAND ${SPIRV_VAL} --target-env vulkan1.3 ${INPUT} COMMAND_ERROR_IS_FATAL ANY)
   return()
 endif()
 
-execute_process(COMMAND ${SPIRV_OPT} ${flags} ${INPUT} -o ${INPUT} COMMAND_ERROR_IS_FATAL ANY)
-file(MAKE_DIRECTORY ${CACHE_DIR})
+optimize_and_check()
 string(RANDOM LENGTH 12 suffix)
-file(COPY_FILE ${INPUT} ${entry}.${suffix}.tmp)
-file(RENAME ${entry}.${suffix}.tmp ${entry})
+file(MAKE_DIRECTORY ${CACHE_DIR})
+file(COPY_FILE ${INPUT} ${entry}.${suffix}.tmp RESULT copied)
+if(copied EQUAL 0)
+  file(RENAME ${entry}.${suffix}.tmp ${entry} RESULT renamed)
+endif()
+if(NOT copied EQUAL 0 OR NOT renamed EQUAL 0)
+  file(REMOVE ${entry}.${suffix}.tmp)
+  message(WARNING "could not keep ${INPUT} in the spirv-opt cache ${CACHE_DIR}: ${copied} ${renamed}")
+endif()

@@ -361,7 +361,7 @@ struct StartupFigures {
   double totalMs() const { return contextMs + objectsMs; }
   uint64_t waveSimBytes = 0, toksvigBytes = 0, specularBytes = 0;
   uint32_t substepsUsed = 1;                 // the start-up WaveSim's, as WaveSim resolved them
-  const char* blockedKernelUsed = "strips";  // (the blocked column's WaveSims resolve alike)
+  const char* blockedKernelUsed = "strips";  // (the blocked column's WaveSims resolve alike: blockedSubsteps)
 };
 
 // plain and full run one step per dispatch (substepsPerDispatch = 1); `blocked` is the full set-up
@@ -421,11 +421,6 @@ int main(int argc, char** argv) {
   const Kernel blockedKernel = options.blockedKernel == "strips"  ? Kernel::registerStrips
                                : options.blockedKernel == "tiles" ? Kernel::sharedTiles
                                                                   : Kernel::automatic;
-  // The blocked column shows temporal blocking: without --substeps, the most steps a dispatch its kernel
-  // takes (automatic would be one step a dispatch, the full column again).
-  const uint32_t blockedSubsteps = substeps != 0                       ? substeps
-                                   : blockedKernel == Kernel::sharedTiles ? glint::kWaveTilesMaxSubstepsPerDispatch
-                                                                          : glint::kWaveMaxSubstepsPerDispatch;
   const bool timeWater = only == "all";
   if (runs == 0) runs = quick ? 3 : 7;
   if (frames == 0) frames = quick ? 8 : 60;
@@ -446,6 +441,15 @@ int main(int argc, char** argv) {
     headlessDesc.device = device;
     headlessDesc.validation = options.validation;
     glint::HeadlessDevice gpu = take(glint::HeadlessDevice::create(headlessDesc), "HeadlessDevice::create");
+    // The blocked column shows temporal blocking: without --substeps, the most steps a dispatch its kernel
+    // takes (automatic would be one step a dispatch, the full column again). That is the strips' 8 on a
+    // CPU device, and the tiles' 4 elsewhere, where automatic takes the tiles up to 4 (the strips spill
+    // on a GPU), so that the column runs the kernel the start-up WaveSim names.
+    const bool cpuDevice = gpu.context().properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+    const bool tilesColumn = blockedKernel == Kernel::sharedTiles || (blockedKernel == Kernel::automatic && !cpuDevice);
+    const uint32_t blockedSubsteps = substeps != 0   ? substeps
+                                     : tilesColumn ? glint::kWaveTilesMaxSubstepsPerDispatch
+                                                   : glint::kWaveMaxSubstepsPerDispatch;
     // With --validate, any message of the layer fails the run, before the JSON is written.
     auto checkValidation = [&] {
       if (const uint32_t messages = gpu.validationMessageCount(); messages > 0)

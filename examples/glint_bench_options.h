@@ -31,7 +31,7 @@ inline ParseOutcome parseBenchArguments(const std::vector<std::string>& argument
       ->check(CLI::Range(1u, 1000u));
   app.add_option("--frames", o.frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
   app.add_flag("--wave-only", o.waveOnly, "time only WaveSim (start-up, steps, the pond frame)");
-  app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column, the start-up WaveSim and the pond's simulation in the pond frame and seed figures (default 0: the most the blocked kernel takes for the blocked column, 8, or 4 with --blocked-kernel tiles; WaveSim's automatic choice at start-up; for the pond, 2 on a CPU device and automatic elsewhere)")
+  app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column, the start-up WaveSim and the pond's simulation in the pond frame and seed figures (default 0: for the blocked column the most its kernel takes, 8 for the strips and 4 for the tiles, which automatic takes on a GPU; WaveSim's automatic choice at start-up; for the pond, 2 on a CPU device and automatic elsewhere)")
       ->check(CLI::Range(0u, 8u));
   app.add_option("--blocked-kernel", o.blockedKernel,
                  "WaveSimDesc.blockedKernel of the blocked column and of the start-up WaveSim: automatic (the default), "
