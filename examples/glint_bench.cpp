@@ -361,7 +361,11 @@ struct StartupFigures {
   double totalMs() const { return contextMs + objectsMs; }
   uint64_t waveSimBytes = 0, toksvigBytes = 0, specularBytes = 0;
   uint32_t substepsUsed = 1;                 // the start-up WaveSim's, as WaveSim resolved them
-  const char* blockedKernelUsed = "strips";  // (the blocked column's WaveSims resolve alike: blockedSubsteps)
+  // The start-up WaveSim's kernel as WaveSim resolved it; the blocked column's default follows it.
+  glint::WaveBlockedKernel blockedKernelUsed = glint::WaveBlockedKernel::registerStrips;
+  const char* blockedKernelName() const {
+    return blockedKernelUsed == glint::WaveBlockedKernel::sharedTiles ? "tiles" : "strips";
+  }
 };
 
 // plain and full run one step per dispatch (substepsPerDispatch = 1); `blocked` is the full set-up
@@ -441,15 +445,6 @@ int main(int argc, char** argv) {
     headlessDesc.device = device;
     headlessDesc.validation = options.validation;
     glint::HeadlessDevice gpu = take(glint::HeadlessDevice::create(headlessDesc), "HeadlessDevice::create");
-    // The blocked column shows temporal blocking: without --substeps, the most steps a dispatch its kernel
-    // takes (automatic would be one step a dispatch, the full column again). That is the strips' 8 on a
-    // CPU device, and the tiles' 4 elsewhere, where automatic takes the tiles up to 4 (the strips spill
-    // on a GPU), so that the column runs the kernel the start-up WaveSim names.
-    const bool cpuDevice = gpu.context().properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
-    const bool tilesColumn = blockedKernel == Kernel::sharedTiles || (blockedKernel == Kernel::automatic && !cpuDevice);
-    const uint32_t blockedSubsteps = substeps != 0   ? substeps
-                                     : tilesColumn ? glint::kWaveTilesMaxSubstepsPerDispatch
-                                                   : glint::kWaveMaxSubstepsPerDispatch;
     // With --validate, any message of the layer fails the run, before the JSON is written.
     auto checkValidation = [&] {
       if (const uint32_t messages = gpu.validationMessageCount(); messages > 0)
@@ -532,7 +527,7 @@ int main(int argc, char** argv) {
       startup.objectsMs = secondsSince(objectsStart) * 1e3;
       glint::WaveSim& sim = *simSlot;
       startup.substepsUsed = sim.substepsPerDispatch();
-      startup.blockedKernelUsed = sim.blockedKernel() == glint::WaveBlockedKernel::sharedTiles ? "tiles" : "strips";
+      startup.blockedKernelUsed = sim.blockedKernel();
       startup.pipelines = pipelinesCreated;
       startup.pipelineMs = pipelineMs();
       const std::vector<std::byte> normals = bumpyNormals(256);
@@ -560,11 +555,20 @@ int main(int argc, char** argv) {
                   startup.contextMs, startup.objectsMs, startup.toksvigMs, startup.specularMs, startup.waveSimMs,
                   startup.totalMs(), startup.pipelines, startup.pipelineMs, startup.firstUseMs);
     std::printf("  WaveSim 128^2 (substepsPerDispatch = %u: %u in effect, blocked kernel %s: %s) made %u pipelines in %.2f ms%s\n",
-                substeps, startup.substepsUsed, options.blockedKernel.c_str(), startup.blockedKernelUsed,
+                substeps, startup.substepsUsed, options.blockedKernel.c_str(), startup.blockedKernelName(),
                 startup.wavePipelines, startup.wavePipelineMs, waveOnly ? " (--wave-only: no Toksvig or LUT objects)" : "");
     std::printf("memory held: WaveSim 128^2 %llu bytes, ToksvigMipGenerator 256^2 %llu, SpecularLutBaker 3 x 128^2 %llu\n",
                 (unsigned long long)startup.waveSimBytes, (unsigned long long)startup.toksvigBytes,
                 (unsigned long long)startup.specularBytes);
+
+    // The blocked column shows temporal blocking: without --substeps, the most steps a dispatch of the
+    // kernel WaveSim resolved for the start-up WaveSim (automatic: the strips on a CPU device, the tiles
+    // where the strips would spill), 8 for the strips and 4 for the tiles. Automatic would be one step a
+    // dispatch, the full column again.
+    const uint32_t blockedSubsteps = substeps != 0 ? substeps
+                                     : startup.blockedKernelUsed == Kernel::sharedTiles
+                                         ? glint::kWaveTilesMaxSubstepsPerDispatch
+                                         : glint::kWaveMaxSubstepsPerDispatch;
 
     // The JSON file's head and its last object, start-up: shared by a full run and --only startup.
     auto openJson = [&]() -> std::FILE* {
@@ -579,7 +583,7 @@ int main(int argc, char** argv) {
                    "  \"substeps_per_dispatch\": %u,\n  \"blocked_kernel\": %s,\n  \"substeps_per_dispatch_used\": %u,\n"
                    "  \"blocked_kernel_used\": %s,\n  \"blocked_substeps_per_dispatch\": %u,\n",
                    substeps, jsonString(options.blockedKernel).c_str(), startup.substepsUsed,
-                   jsonString(startup.blockedKernelUsed).c_str(), blockedSubsteps);
+                   jsonString(startup.blockedKernelName()).c_str(), blockedSubsteps);
       return file;
     };
     auto closeJsonWithStartup = [&](std::FILE* file) {

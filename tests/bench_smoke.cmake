@@ -50,12 +50,18 @@ if(MODE STREQUAL "startup_cold")
   return()
 endif()
 require_positive(timestamp_overhead_ms)
-# Without --substeps the blocked column runs the most steps a dispatch the strips take.
+# Without --substeps the blocked column runs the most steps a dispatch of the resolved kernel: 8 for the
+# strips, 4 for the tiles.
 string(JSON given GET "${json}" substeps_per_dispatch)
-string(JSON kernel GET "${json}" blocked_kernel)
+string(JSON kernel GET "${json}" blocked_kernel_used)
 string(JSON blocked GET "${json}" blocked_substeps_per_dispatch)
-if(given EQUAL 0 AND kernel STREQUAL "automatic" AND NOT blocked EQUAL 8)
-  message(FATAL_ERROR "${OUT}: blocked_substeps_per_dispatch = '${blocked}', expected 8 without --substeps")
+set(expected 8)
+if(kernel STREQUAL "tiles")
+  set(expected 4)
+endif()
+if(given EQUAL 0 AND NOT blocked EQUAL expected)
+  message(FATAL_ERROR "${OUT}: blocked_substeps_per_dispatch = '${blocked}', expected ${expected} without --substeps "
+                      "(blocked_kernel_used ${kernel})")
 endif()
 string(JSON sizes LENGTH "${json}" wave_step)
 if(NOT sizes EQUAL 5)
