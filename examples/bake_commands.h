@@ -1,16 +1,16 @@
-// glint-bake's subcommands, one registration function each (bake_<name>.cpp). Each adds its
-// subcommand to the app and, when that subcommand runs, stores its exit code in `exitCode` (after
-// printing one line to stderr when it failed).
+// glint-bake's subcommands, one file each (bake_<name>.cpp); glint_bake.cpp parses the command line
+// (glint_bake_options.h) and runs the one given. Each returns the tool's exit code: 0, or non-zero after
+// printing one line to stderr, "glint-bake <name>: <what went wrong>".
 #pragma once
 
-#include <CLI/CLI.hpp>
+#include "glint_bake_options.h"
 
 namespace glint::bake {
 
 // glint-bake mips: a normal map's Toksvig mip chain (and derived maps) into EXR files.
-void addMipsCommand(CLI::App& app, int& exitCode);
+int runMips(const tools::BakeMipsOptions& options);
 
 // glint-bake lut: the Toksvig specular lookup table (SpecularLutBaker), one subimage per exponent.
-void addLutCommand(CLI::App& app, int& exitCode);
+int runLut(const tools::BakeLutOptions& options);
 
 }  // namespace glint::bake

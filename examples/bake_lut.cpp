@@ -6,11 +6,11 @@
 #include <glint/reference.h>
 #include <glint/specular_lut.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
+#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,31 +19,16 @@
 
 namespace {
 
-struct LutOptions {
-  std::vector<std::string> exponents;
-  uint32_t size = 128;
-  std::string format = "r16f";
-  std::string layout = "warped";
-  std::string out;
-  std::string device;
-  bool validation = false;
+using LutOptions = glint::tools::BakeLutOptions;
+
+// A failure: its line is printed, the exit code is what is left to report.
+struct Failure {
+  int exitCode;
 };
 
 [[noreturn]] void fail(const std::string& message, int code = 1) {
   std::fprintf(stderr, "glint-bake lut: %s\n", message.c_str());
-  throw CLI::RuntimeError(code);
-}
-
-std::vector<float> parseExponents(const std::vector<std::string>& texts) {
-  std::vector<float> exponents;
-  for (const std::string& text : texts) {
-    char* end = nullptr;
-    const float s = std::strtof(text.c_str(), &end);
-    if (text.empty() || end == nullptr || *end != '\0') fail("--exponent '" + text + "': not a number", 2);
-    if (!std::isfinite(s) || !(s > 0.0f)) fail("--exponent " + text + ": must be finite and > 0", 2);
-    exponents.push_back(s);
-  }
-  return exponents;
+  throw Failure{code};
 }
 
 // Timestamps around the bake, through the device's own functions (tools never link the loader).
@@ -89,17 +74,13 @@ struct Timestamps {
   }
 };
 
-void runLut(const LutOptions& options) {
-  const std::vector<float> exponents = parseExponents(options.exponents);
+void bakeLut(const LutOptions& options) {
+  const std::vector<float>& exponents = options.exponents;
   glint::SpecularLutDesc desc;
   desc.exponents = exponents;
-  if (options.format == "r16f") desc.format = VK_FORMAT_R16_SFLOAT;
-  else if (options.format == "r32f") desc.format = VK_FORMAT_R32_SFLOAT;
-  else fail("--format " + options.format + ": must be r16f or r32f", 2);
-  if (options.layout == "seed") desc.layout = glint::SpecularLutLayout::seed;
-  else if (options.layout == "warped") desc.layout = glint::SpecularLutLayout::warped;
-  else fail("--layout " + options.layout + ": must be seed or warped", 2);
-  if (options.size < 2) fail("--size " + std::to_string(options.size) + ": must be at least 2", 2);
+  // The parser has checked the names and the size's lower bound (glint_bake_options.cpp).
+  desc.format = options.format == "r32f" ? VK_FORMAT_R32_SFLOAT : VK_FORMAT_R16_SFLOAT;
+  desc.layout = options.layout == "seed" ? glint::SpecularLutLayout::seed : glint::SpecularLutLayout::warped;
   desc.width = desc.height = options.size;
   desc.finalState = glint::kTransferSource;
 
@@ -175,30 +156,16 @@ void runLut(const LutOptions& options) {
 
 namespace glint::bake {
 
-void addLutCommand(CLI::App& app, int& exitCode) {
-  auto options = std::make_shared<LutOptions>();
-  CLI::App* lut = app.add_subcommand(
-      "lut", "Bake the Toksvig specular lookup table (one subimage per exponent) and print its lookup error.");
-  lut->add_option("--exponent", options->exponents, "Blinn-Phong exponent(s) s > 0, comma-separated")
-      ->required()
-      ->delimiter(',');
-  lut->add_option("--size", options->size, "texels per side, 2 .. the device's maxImageDimension2D")
-      ->capture_default_str();
-  lut->add_option("--format", options->format, "GPU storage: r16f or r32f (the file is always 32-bit float)")
-      ->capture_default_str();
-  lut->add_option("--layout", options->layout, "seed (the slide's x, y axes) or warped (glint's)")
-      ->capture_default_str();
-  lut->add_option("--out", options->out, "output file with one subimage per exponent (.exr or .tif)")->required();
-  lut->add_option("--device", options->device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  lut->add_flag("--validate", options->validation, "enable the Khronos validation layer");
-  // runLut's fail() has printed its one line; the exit code is what is left to report.
-  lut->callback([options, &exitCode] {
-    try {
-      runLut(*options);
-    } catch (const CLI::RuntimeError& failed) {
-      exitCode = failed.get_exit_code();
-    }
-  });
+int runLut(const LutOptions& options) {
+  try {
+    bakeLut(options);
+  } catch (const Failure& failure) {
+    return failure.exitCode;
+  } catch (const std::exception& error) {  // OpenImageIO or the standard library, e.g. out of memory
+    std::fprintf(stderr, "glint-bake lut: %s\n", error.what());
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace glint::bake

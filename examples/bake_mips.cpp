@@ -31,25 +31,7 @@ namespace {
 
 using namespace glint;
 
-struct MipsOptions {
-  std::string input;
-  std::string output;
-  std::string encoding = "auto";
-  std::string green = "opengl";
-  bool noRenormalize = false;
-  float exponent = 0.0f;
-  std::string roughnessOutput;
-  float baseRoughness = -1.0f;  // --base-alpha, a GGX alpha; < 0: not given
-  std::string roughnessMap;
-  std::string roughnessUnit = "perceptual";
-  uint32_t roughnessChannel = 0;
-  bool cpu = false;
-  std::string path = "single-pass";
-  std::string device;
-  bool validate = false;
-  uint32_t timeRuns = 0;
-  bool quiet = false;
-};
+using MipsOptions = tools::BakeMipsOptions;
 
 // A failure: one line on stderr, exit code 1.
 struct Failure {
@@ -253,15 +235,13 @@ std::vector<io::FloatImage> toImages(const Chains& chains) {
   return images;
 }
 
-// Bakes; a failure prints one line and throws CLI::RuntimeError (bake_commands.h).
-void runMips(const MipsOptions& options) {
-  try {
-    if (!options.roughnessOutput.empty() && (options.baseRoughness >= 0.0f) == !options.roughnessMap.empty())
-      throw Failure{"--roughness needs one of --base-alpha and --roughness-map"};
-    if (options.roughnessOutput.empty() && (options.baseRoughness >= 0.0f || !options.roughnessMap.empty()))
-      throw Failure{"--base-alpha and --roughness-map need --roughness OUT.exr to write to"};
-    if (options.cpu && options.timeRuns > 0) throw Failure{"--time measures the GPU chain: drop --cpu"};
+}  // namespace
 
+namespace glint::bake {
+
+// A failure prints one line (bake_commands.h).
+int runMips(const MipsOptions& options) {
+  try {
     NormalDecoding decoding;
     const io::NormalMapFile map = orFail(io::readNormalMap(options.input, encodingFromName(options.encoding)));
     decoding.encoding = map.encoding;
@@ -289,66 +269,12 @@ void runMips(const MipsOptions& options) {
     }
   } catch (const Failure& failure) {
     std::fprintf(stderr, "glint-bake mips: %s\n", failure.message.c_str());
-    throw CLI::RuntimeError(1);
+    return 1;
   } catch (const std::exception& error) {  // OpenImageIO or the standard library, e.g. out of memory
     std::fprintf(stderr, "glint-bake mips: %s\n", error.what());
-    throw CLI::RuntimeError(1);
+    return 1;
   }
-}
-
-}  // namespace
-
-namespace glint::bake {
-
-void addMipsCommand(CLI::App& app, int& exitCode) {
-  auto options = std::make_shared<MipsOptions>();
-  CLI::App* mips = app.add_subcommand(
-      "mips",
-      "Bakes a normal map's Toksvig mip chain: one EXR subimage per level, R, G, B = the average normal (not "
-      "renormalized), A = 1 - its length. --exponent adds channels toksvig.ft and toksvig.fts (ft and ft * S); "
-      "--roughness writes the GGX alpha' chain (channel Y) to a second file.");
-  mips->add_option("input", options->input, "normal map (PNG, TGA, JPEG, TIFF, EXR, ...)")->required();
-  mips->add_option("--out", options->output, "the chain, an .exr (or .tif) file")->required();
-  mips->add_option("--encoding", options->encoding,
-                   "how the file holds normals: rgb8 (8-bit RGB or RGBA, 2c/255 - 1), rg8 or rg16 (x, y; z "
-                   "reconstructed), rgb16 (16-bit RGB or RGBA), rgba16f or rgba32f (signed x, y, z), auto (from the "
-                   "file's type and channels)")
-      ->check(CLI::IsMember({"auto", "rgb8", "rg8", "rg16", "rgb16", "rgba16f", "rgba32f"}))
-      ->capture_default_str();
-  mips->add_option("--green", options->green, "green convention: opengl (+y up) or directx (+y down, negated on read)")
-      ->check(CLI::IsMember({"opengl", "directx"}))
-      ->capture_default_str();
-  mips->add_flag("--no-renormalize", options->noRenormalize, "average the base normals as decoded, not renormalized");
-  mips->add_option("--exponent", options->exponent, "Blinn-Phong exponent S: adds ft and ft * S per level")
-      ->check(CLI::Range(1e-6f, 65504.0f));
-  mips->add_option("--roughness", options->roughnessOutput, "also write the GGX alpha' chain to this .exr");
-  mips->add_option("--base-alpha", options->baseRoughness,
-                   "with --roughness: one GGX alpha (perceptual roughness squared) for the whole map")
-      ->check(CLI::Range(0.0f, 1.0f));
-  mips->add_option("--roughness-map", options->roughnessMap,
-                   "with --roughness: a roughness map of the normal map's size (its alpha^2 is averaged per level)");
-  mips->add_option("--roughness-unit", options->roughnessUnit, "what the roughness map holds: perceptual or alpha")
-      ->check(CLI::IsMember({"perceptual", "alpha"}))
-      ->capture_default_str();
-  mips->add_option("--roughness-channel", options->roughnessChannel, "the roughness map's channel (glTF: 1)")
-      ->check(CLI::Range(0u, 3u))
-      ->capture_default_str();
-  mips->add_flag("--cpu", options->cpu, "bake with the CPU reference instead of the GPU");
-  mips->add_option("--path", options->path, "GPU algorithm: single-pass or per-level (the same result)")
-      ->check(CLI::IsMember({"single-pass", "per-level"}))
-      ->capture_default_str();
-  mips->add_option("--device", options->device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  mips->add_flag("--validate", options->validate, "run with the Khronos validation layer; any message fails");
-  mips->add_option("--time", options->timeRuns, "also time N more runs of the GPU chain beside the CPU reference");
-  mips->add_flag("--quiet", options->quiet, "print nothing but errors");
-  // runMips has printed its one line when it throws; the exit code is what is left to report.
-  mips->callback([options, &exitCode] {
-    try {
-      runMips(*options);
-    } catch (const CLI::RuntimeError& failed) {
-      exitCode = failed.get_exit_code();
-    }
-  });
+  return 0;
 }
 
 }  // namespace glint::bake

@@ -1,21 +1,19 @@
-// glint-bake: offline baking for asset pipelines. Each subcommand lives in its own bake_<name>.cpp and
-// registers itself here; this file only dispatches.
-#include <cstdio>
+// glint-bake: offline baking for asset pipelines. Each subcommand lives in its own bake_<name>.cpp; this
+// file only parses (glint_bake_options.h) and dispatches.
+#include <iostream>
 #include <string>
+#include <vector>
 
 #include "bake_commands.h"
-#include "tool_cli.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"glint-bake: bakes glint's textures offline (run a subcommand with --help for its options)."};
-  app.require_subcommand(1);
-  // One line on bad input, as every glint tool does (tool_cli.h: control characters escaped).
-  app.failure_message([](const CLI::App*, const CLI::Error& error) {
-    return std::string("glint-bake: ") + glint::tools::oneLine(error.what()) + " (see --help)\n";
-  });
-  int exitCode = 0;
-  glint::bake::addMipsCommand(app, exitCode);
-  glint::bake::addLutCommand(app, exitCode);
-  CLI11_PARSE(app, argc, argv);
-  return exitCode;
+  glint::tools::BakeOptions options;
+  const glint::tools::ParseOutcome parsed =
+      glint::tools::parseBakeArguments(std::vector<std::string>(argv + 1, argv + argc), options, std::cout, std::cerr);
+  if (!parsed.run) return parsed.exitCode;
+  switch (options.command) {
+    case glint::tools::BakeOptions::Command::mips: return glint::bake::runMips(options.mips);
+    case glint::tools::BakeOptions::Command::lut: return glint::bake::runLut(options.lut);
+  }
+  return 1;
 }

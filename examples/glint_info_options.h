@@ -1,7 +1,8 @@
-// glint-info's command line, apart from its main() so that the argument fuzzer parses it exactly as
-// the tool does.
+// glint-info's command line, apart from its main() so that the argument fuzzer parses it exactly as the
+// tool does. The parser is glint_info_options.cpp (tool_cli.h).
 #pragma once
 
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -14,12 +15,7 @@ struct InfoOptions {
   bool validation = false;
 };
 
-inline ParseOutcome parseInfoArguments(const std::vector<std::string>& arguments, InfoOptions& options,
-                                       std::ostream& out, std::ostream& err) {
-  CLI::App app{"Shows the device glint's headless tools use and what glint needs of a device.", "glint-info"};
-  app.add_option("--device", options.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  app.add_flag("--validate", options.validation, "enable the Khronos validation layer");
-  return parseCommandLine(app, arguments, out, err);
-}
+ParseOutcome parseInfoArguments(const std::vector<std::string>& arguments, InfoOptions& options,
+                                std::ostream& out, std::ostream& err);
 
 }  // namespace glint::tools

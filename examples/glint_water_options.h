@@ -1,8 +1,9 @@
 // glint-water's command line, apart from its main() so that the argument fuzzer parses it exactly as the
-// tool does (tool_cli.h).
+// tool does. The parser is glint_water_options.cpp (tool_cli.h).
 #pragma once
 
 #include <cstdint>
+#include <iosfwd>
 #include <string>
 #include <vector>
 
@@ -16,20 +17,7 @@ struct WaterOptions {
   bool validation = false, noBoat = false, noRain = false;
 };
 
-inline ParseOutcome parseWaterArguments(const std::vector<std::string>& arguments, WaterOptions& o, std::ostream& out,
-                                        std::ostream& err) {
-  CLI::App app{"glint-water: renders the glint pond headless and writes PNG frames.", "glint-water"};
-  app.add_option("--width", o.width, "image width")->check(CLI::Range(16u, 8192u));
-  app.add_option("--height", o.height, "image height")->check(CLI::Range(16u, 8192u));
-  app.add_option("--frames", o.frames, "frames to render (at 60 per simulated second)")->check(CLI::Range(1u, 1000000u));
-  app.add_option("--every", o.every, "write every k-th frame (and always the last)")->check(CLI::Range(1u, 1000000u));
-  app.add_option("--grid", o.grid, "simulation cells per side")->check(CLI::Range(8u, 4096u));
-  app.add_option("--out", o.out, "directory for the PNG frames");
-  app.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  app.add_flag("--validate", o.validation, "Khronos validation and synchronization validation; any message fails the run");
-  app.add_flag("--no-boat", o.noBoat, "no boat (for comparisons)");
-  app.add_flag("--no-rain", o.noRain, "no rain");
-  return parseCommandLine(app, arguments, out, err);
-}
+ParseOutcome parseWaterArguments(const std::vector<std::string>& arguments, WaterOptions& o, std::ostream& out,
+                                 std::ostream& err);
 
 }  // namespace glint::tools

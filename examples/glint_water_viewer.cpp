@@ -9,7 +9,6 @@
 
 #define GLFW_INCLUDE_VULKAN
 #include <GLFW/glfw3.h>
-#include <CLI/CLI.hpp>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_vulkan.h>
 #include <glm/gtc/matrix_transform.hpp>
@@ -20,8 +19,11 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
+#include <string>
 #include <vector>
 
+#include "glint_water_viewer_options.h"
 #include "water/frame_timer.h"
 #include "water/pond_frame.h"
 #include "water/pond_renderer.h"
@@ -214,32 +216,23 @@ bool pickWater(const OrbitCamera& camera, const pond::PondRenderer& renderer, do
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"The glint pond in a window: WaveSim water you can poke."};
-  uint32_t width = 1280, height = 720, frames = 0, screenshotFrame = 0, grid = 128;
-  std::string device, marker;
-  bool validation = false;
-  app.add_option("--width", width, "window width")->check(CLI::Range(64u, 8192u));
-  app.add_option("--height", height, "window height")->check(CLI::Range(64u, 8192u));
-  app.add_option("--grid", grid, "simulation cells per side")->check(CLI::Range(8u, 4096u));
-  app.add_option("--frames", frames, "render this many frames, then exit (0: until the window closes)");
-  app.add_option("--screenshot-frame", screenshotFrame, "after this frame, write --marker and keep showing it");
-  app.add_option("--marker", marker, "file written after --screenshot-frame (for tests that capture the window)");
-  app.add_option("--device", device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
-  app.add_flag("--validate", validation, "enable the Khronos validation layer (and synchronization validation)");
-  CLI11_PARSE(app, argc, argv);
+  glint::tools::WaterViewerOptions options;
+  const glint::tools::ParseOutcome parsed = glint::tools::parseWaterViewerArguments(
+      std::vector<std::string>(argv + 1, argv + argc), options, std::cout, std::cerr);
+  if (!parsed.run) return parsed.exitCode;
 
   try {
     if (!glfwInit()) throw std::runtime_error("glfwInit failed (no display? set DISPLAY or run under Xvfb)");
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     glfwWindowHint(GLFW_RESIZABLE, GLFW_FALSE);
-    GLFWwindow* window = glfwCreateWindow(int(width), int(height), "glint pond", nullptr, nullptr);
+    GLFWwindow* window = glfwCreateWindow(int(options.width), int(options.height), "glint pond", nullptr, nullptr);
     if (window == nullptr) throw std::runtime_error("glfwCreateWindow failed");
 
     uint32_t extensionCount = 0;
     const char** extensions = glfwGetRequiredInstanceExtensions(&extensionCount);
     glint::HeadlessDesc desc;
-    desc.validation = validation;
-    desc.device = device;
+    desc.validation = options.validation;
+    desc.device = options.device;
     desc.instanceExtensions.assign(extensions, extensions + extensionCount);
     desc.deviceExtensions = {VK_KHR_SWAPCHAIN_EXTENSION_NAME};
     glint::Result<glint::HeadlessDevice> created = glint::HeadlessDevice::create(desc);
@@ -252,11 +245,11 @@ int main(int argc, char** argv) {
     VkBool32 presentable = VK_FALSE;
     vkGetPhysicalDeviceSurfaceSupportKHR(gpu.physicalDevice(), gpu.queueFamilyIndex(), surface, &presentable);
     if (!presentable) throw std::runtime_error("the device's queue cannot present to this window");
-    Swapchain swapchain = createSwapchain(gpu, surface, {width, height});
+    Swapchain swapchain = createSwapchain(gpu, surface, {options.width, options.height});
 
     constexpr uint32_t kFramesInFlight = 2;
     pond::PondSimulationDesc simulationDesc;
-    simulationDesc.gridSize = grid;
+    simulationDesc.gridSize = options.grid;
     simulationDesc.framesInFlight = kFramesInFlight;
     pond::PondSimulation simulation(gpu.context(), simulationDesc);
     pond::PondRendererDesc rendererDesc;
@@ -265,7 +258,7 @@ int main(int argc, char** argv) {
     rendererDesc.framesInFlight = kFramesInFlight;
     rendererDesc.surfaceView = simulation.surface().view;
     rendererDesc.surfaceSampler = simulation.surface().sampler;
-    rendererDesc.waterGridSize = grid;
+    rendererDesc.waterGridSize = options.grid;
     pond::PondRenderer renderer(gpu, rendererDesc);
     pond::FrameTimer timer(gpu, kFramesInFlight);
 
@@ -334,6 +327,7 @@ int main(int argc, char** argv) {
     std::string physicsError;
     auto last = std::chrono::steady_clock::now();
     float seconds = 0.0f;
+    const uint32_t frames = options.frames;  // 0: until the window closes
     for (uint32_t frame = 0; !glfwWindowShouldClose(window) && (frames == 0 || frame < frames); ++frame) {
       glfwPollEvents();
       const auto now = std::chrono::steady_clock::now();
@@ -424,9 +418,10 @@ int main(int argc, char** argv) {
       present.pImageIndices = &imageIndex;
       check(vkQueuePresentKHR(gpu.queue(), &present), "vkQueuePresentKHR");
 
-      if (!markerWritten && screenshotFrame != 0 && frame + 1 >= screenshotFrame && !marker.empty()) {
+      const uint32_t shot = options.screenshotFrame;
+      if (!markerWritten && shot != 0 && frame + 1 >= shot && !options.marker.empty()) {
         vkQueueWaitIdle(gpu.queue());  // the frame is on screen before the test captures it
-        std::ofstream(marker) << frame + 1 << "\n";
+        std::ofstream(options.marker) << frame + 1 << "\n";
         markerWritten = true;
       }
     }
@@ -451,7 +446,7 @@ int main(int argc, char** argv) {
     const uint32_t messages = gpu.validationMessageCount();
     glfwDestroyWindow(window);
     glfwTerminate();
-    if (validation && messages != 0) {
+    if (options.validation && messages != 0) {
       std::fprintf(stderr, "glint-water-viewer: %u validation message(s)\n", messages);
       return 1;
     }

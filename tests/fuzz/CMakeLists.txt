@@ -65,9 +65,7 @@ if(TARGET glint::io)
 endif()
 
 if(GLINT_BUILD_EXAMPLES)
-  find_package(CLI11 CONFIG REQUIRED)
-  glint_add_fuzz_target(tool_arguments SOURCES fuzz_tool_arguments.cpp LIBRARIES CLI11::CLI11
-                        INCLUDE_DIRECTORIES ${PROJECT_SOURCE_DIR}/examples)
+  glint_add_fuzz_target(tool_arguments SOURCES fuzz_tool_arguments.cpp LIBRARIES glint_tool_options)
 endif()
 
 # Writes the seed corpora (small real files made with glint::io, and argument lists):

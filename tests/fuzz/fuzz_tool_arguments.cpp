@@ -1,20 +1,24 @@
 // Fuzz target: the command lines of glint's tools, parsed exactly as each tool parses them (its
-// parse<Tool>Arguments, examples/<tool>_options.h). Whatever the arguments, parsing must not crash or
+// parse<Tool>Arguments, examples/<tool>_options.h, from the library glint_tool_options). Whatever the arguments, parsing must not crash or
 // throw, and must end in one of three ways: run (nothing printed), --help (the help on stdout, exit 0),
-// or bad input (exactly one line on stderr that starts with the tool's name, a non-zero exit).
+// or bad input (exactly one line on stderr that starts with the tool's name and ": ", or with the tool's
+// name, a subcommand and ": " as in "glint-bake lut: ...", and a non-zero exit).
 // Input: one byte that picks the tool, then its arguments separated by '\0'.
 //
 // A new tool plugs in with one line in kTools: {"glint-wave", &parse<glint::tools::WaveOptions,
-// glint::tools::parseWaveArguments>}, and its options header included below.
+// glint::tools::parseWaveArguments>}, at the end (the seeds' first bytes pick by index), and its options
+// header included below.
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "fuzz_input.h"
+#include "glint_bake_options.h"
 #include "glint_bench_options.h"
 #include "glint_info_options.h"
 #include "glint_toksvig_compare_options.h"
 #include "glint_water_options.h"
+#include "glint_water_viewer_options.h"
 #include "glint_wave_options.h"
 
 namespace {
@@ -41,6 +45,8 @@ const Tool kTools[] = {
     {"glint-water", &parse<glint::tools::WaterOptions, glint::tools::parseWaterArguments>},
     {"glint-bench", &parse<glint::tools::BenchOptions, glint::tools::parseBenchArguments>},
     {"glint-toksvig-compare", &parse<glint::tools::ToksvigCompareOptions, glint::tools::parseToksvigCompareArguments>},
+    {"glint-bake", &parse<glint::tools::BakeOptions, glint::tools::parseBakeArguments>},
+    {"glint-water-viewer", &parse<glint::tools::WaterViewerOptions, glint::tools::parseWaterViewerArguments>},
 };
 
 }  // namespace
@@ -72,8 +78,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     GLINT_FUZZ_CHECK(out.str().empty(), "%s: bad input also printed to stdout", tool.name);
     GLINT_FUZZ_CHECK(error.size() > 1 && error.back() == '\n' && error.find('\n') == error.size() - 1,
                      "%s: bad input must print exactly one line, printed '%s'", tool.name, error.c_str());
-    GLINT_FUZZ_CHECK(error.rfind(std::string(tool.name) + ": ", 0) == 0, "%s: the line does not start with the tool: '%s'",
-                     tool.name, error.c_str());
+    const std::string name = tool.name;
+    const size_t colon = error.find(": ");
+    const bool named = error.rfind(name, 0) == 0 && colon != std::string::npos &&
+                       (colon == name.size() ||
+                        (error[name.size()] == ' ' && error.find_first_of(" :", name.size() + 1) == colon));
+    GLINT_FUZZ_CHECK(named, "%s: the line does not start with the tool (and a subcommand): '%s'", tool.name,
+                     error.c_str());
   }
   return 0;
 }

@@ -169,6 +169,17 @@ int main(int argc, char** argv) {
   writeFile(corpus / "tool_arguments" / "compare_synthetic",
             arguments(compare, {"--synthetic", "128", "--image-exponent", "40", "--panel-width", "64"}));
   writeFile(corpus / "tool_arguments" / "compare_bad_exponent", arguments(compare, {"--image-exponent", "7"}));
+  const uint8_t bake = 5, viewer = 6;
+  writeFile(corpus / "tool_arguments" / "bake_mips_run",
+            arguments(bake, {"mips", "n.png", "--out", "m.exr", "--exponent", "64", "--roughness", "r.exr", "--base-alpha",
+                             "0.3"}));
+  writeFile(corpus / "tool_arguments" / "bake_mips_help", arguments(bake, {"mips", "--help"}));
+  writeFile(corpus / "tool_arguments" / "bake_lut_run",
+            arguments(bake, {"lut", "--exponent", "1,40,512", "--size", "48", "--layout", "seed", "--out", "l.exr"}));
+  writeFile(corpus / "tool_arguments" / "bake_lut_bad_exponent", arguments(bake, {"lut", "--exponent", "8,abc", "--out", "l.exr"}));
+  writeFile(corpus / "tool_arguments" / "bake_no_subcommand", arguments(bake, {}));
+  writeFile(corpus / "tool_arguments" / "viewer_run",
+            arguments(viewer, {"--width", "640", "--height", "360", "--frames", "90", "--screenshot-frame", "40"}));
 
   writeFile(corpus / "grid_mesh" / "seed_128", gridSize(128, 128));
   writeFile(corpus / "grid_mesh" / "smallest", gridSize(2, 2));
