@@ -22,7 +22,7 @@ endif()
 
 if(GLINT_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT GLINT_SANITIZE OR NOT GLINT_BUILD_TESTS)
-    message(FATAL_ERROR "GLINT_BUILD_FUZZERS needs clang (libFuzzer), GLINT_SANITIZE and GLINT_BUILD_TESTS: use the fuzz preset")
+    message(FATAL_ERROR "GLINT_BUILD_FUZZERS needs clang (libFuzzer), GLINT_SANITIZE and GLINT_BUILD_TESTS: use the sanitize preset")
   endif()
   # Coverage for libFuzzer in everything built here; the fuzz targets themselves link -fsanitize=fuzzer.
   add_compile_options(-fsanitize=fuzzer-no-link)

@@ -32,8 +32,15 @@ add_executable(glint-tests
 )
 target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})
 # Catch2 2.13 is header-only, and the runner compiles all of it: about a minute at -O2 here, under half
-# that at -O0. Both test binaries share main.cpp; the tests themselves keep the build type's flags.
-set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS -O0)
+# that at -O0. Both test binaries share main.cpp; the tests themselves keep the build type's flags. In
+# the sanitizer build the runner is also left uninstrumented: that is Catch2's code, and the sanitizers'
+# and libFuzzer's instrumentation of it took its compile from 19 s to 46 s. The allocator and the leak
+# check are the whole process's all the same.
+set(GLINT_TEST_RUNNER_OPTIONS -O0)
+if(GLINT_SANITIZE)
+  list(APPEND GLINT_TEST_RUNNER_OPTIONS -fno-sanitize=all)
+endif()
+set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "${GLINT_TEST_RUNNER_OPTIONS}")
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(glint-tests PRIVATE VK_NO_PROTOTYPES CATCH_CONFIG_DISABLE_EXCEPTIONS
                                                GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")

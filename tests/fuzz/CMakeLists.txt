@@ -1,7 +1,7 @@
 # Fuzz targets (see README.md). Each target is a LLVMFuzzerTestOneInput in one .cpp, built twice:
 # - always, with replay_main.cpp, as glint-fuzz-replay-<target>: the test fuzz.<target>.replay runs it on
 #   regressions/<target>/ (every input that once made a fuzzer fail) and corpus/<target>/ (the seeds);
-# - with GLINT_BUILD_FUZZERS (the fuzz preset: clang, -fsanitize=fuzzer,address,undefined), as
+# - with GLINT_BUILD_FUZZERS (the sanitize preset: clang, -fsanitize=fuzzer,address,undefined), as
 #   glint-fuzz-<target>: the test fuzz.<target> (label fuzz) fuzzes it for GLINT_FUZZ_SECONDS.
 #
 # glint_add_fuzz_target(<target> SOURCES <files> [LIBRARIES <targets>] [INCLUDE_DIRECTORIES <dirs>]
