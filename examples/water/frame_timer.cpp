@@ -9,7 +9,7 @@ constexpr uint32_t kQueriesPerSlot = kStageCount + 1;
 }
 
 FrameTimer::FrameTimer(glint::HeadlessDevice& device, uint32_t slots)
-    : device_(device.device()), periodMs_(device.timestampPeriodNs() * 1e-6), slots_(slots), recorded_(slots, false) {
+    : device_(device.device()), periodMs_(device.timestampPeriodNs() * 1e-6), recorded_(slots, false) {
   VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
   info.queryType = VK_QUERY_TYPE_TIMESTAMP;
   info.queryCount = kQueriesPerSlot * slots;

@@ -38,7 +38,6 @@ class FrameTimer {
   VkDevice device_;
   VkQueryPool pool_ = VK_NULL_HANDLE;
   double periodMs_;
-  uint32_t slots_;
   std::vector<bool> recorded_;
 };
 
