@@ -4,7 +4,7 @@
 //   R: rain on/off        B: boat on/off    space: pause      Esc: quit
 //
 // --frames N renders N frames and exits (for tests); --screenshot-frame K writes a marker file after
-// frame K so that a test can capture the window while the viewer is still showing it.
+// frame K and shows that frame until the marker is removed, so that a test can capture the window.
 #include <glint/headless.h>
 
 #define GLFW_INCLUDE_VULKAN
@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -423,6 +424,12 @@ int main(int argc, char** argv) {
         vkQueueWaitIdle(gpu.queue());  // the frame is on screen before the test captures it
         std::ofstream(options.marker) << frame + 1 << "\n";
         markerWritten = true;
+        // Hold the frame (no new one is drawn) until the test has captured it and removed the marker,
+        // or for a minute at most.
+        const auto held = std::chrono::steady_clock::now();
+        while (std::filesystem::exists(options.marker) && !glfwWindowShouldClose(window) &&
+               std::chrono::steady_clock::now() - held < std::chrono::seconds(60))
+          glfwWaitEventsTimeout(0.05);
       }
     }
 

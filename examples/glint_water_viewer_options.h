@@ -14,7 +14,7 @@ namespace glint::tools {
 struct WaterViewerOptions {
   uint32_t width = 1280, height = 720, grid = 128;
   uint32_t frames = 0;           // 0: until the window closes
-  uint32_t screenshotFrame = 0;  // after this frame, write `marker`
+  uint32_t screenshotFrame = 0;  // after this frame, write `marker` and hold the frame until it is removed
   std::string marker, device;
   bool validation = false;
 };

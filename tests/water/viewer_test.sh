@@ -17,7 +17,7 @@ for _ in $(seq 100); do [[ -s $out/display ]] && break; sleep 0.1; done
 [[ -s $out/display ]] || { echo "viewer_test: Xvfb did not start"; cat "$out/xvfb.log"; exit 1; }
 export DISPLAY=:$(cat "$out/display")
 
-"$viewer" --validate --width $width --height $height --frames 90 --screenshot-frame 40 --marker "$out/shown" &
+"$viewer" --validate --width $width --height $height --frames 41 --screenshot-frame 40 --marker "$out/shown" &
 viewer_pid=$!
 for _ in $(seq 1200); do
   [[ -e $out/shown ]] && break
@@ -26,6 +26,7 @@ for _ in $(seq 1200); do
 done
 [[ -e $out/shown ]] || { echo "viewer_test: the viewer never showed its frame"; wait $viewer_pid; exit 1; }
 xwd -root -silent -out "$out/window.xwd"
+rm -f "$out/shown"  # the viewer holds frame 40 until this, then draws its last frame and exits
 wait $viewer_pid
 viewer_pid=
 "$check" window "$out/window.xwd" --width $width --height $height --png "$out/window.png"
