@@ -40,7 +40,10 @@ set(GLINT_TEST_RUNNER_OPTIONS -O0)
 if(GLINT_SANITIZE)
   list(APPEND GLINT_TEST_RUNNER_OPTIONS -fno-sanitize=all)
 endif()
-set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "${GLINT_TEST_RUNNER_OPTIONS}")
+set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "${GLINT_TEST_RUNNER_OPTIONS}"
+                                                SKIP_PRECOMPILE_HEADERS ON)
+# Every test file parses the whole of catch.hpp, about 2.6 s a file here: each test binary parses it once.
+target_precompile_headers(glint-tests PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:<catch2/catch.hpp$<ANGLE-R>>")
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(glint-tests PRIVATE VK_NO_PROTOTYPES CATCH_CONFIG_DISABLE_EXCEPTIONS
                                                GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
@@ -60,6 +63,7 @@ if(TARGET glint::io)
   target_sources(glint-io-tests PRIVATE test_normal_map_files.cpp test_toksvig_real_maps.cpp toksvig_test_support.cpp)
   target_link_libraries(glint-io-tests PRIVATE PkgConfig::OpenImageIO)
   target_link_libraries(glint-io-tests PRIVATE glint::glint glint::io Catch2::Catch2)
+  target_precompile_headers(glint-io-tests PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:<catch2/catch.hpp$<ANGLE-R>>")
   target_include_directories(glint-io-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
   target_compile_definitions(glint-io-tests PRIVATE GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data"
                                                     GLINT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
