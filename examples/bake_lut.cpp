@@ -22,13 +22,13 @@ namespace {
 using LutOptions = glint::tools::BakeLutOptions;
 
 // A failure: its line is printed, the exit code is what is left to report.
-struct Failure {
+struct LutFailure {
   int exitCode;
 };
 
 [[noreturn]] void fail(const std::string& message, int code = 1) {
   std::fprintf(stderr, "glint-bake lut: %s\n", message.c_str());
-  throw Failure{code};
+  throw LutFailure{code};
 }
 
 // Timestamps around the bake, through the device's own functions (tools never link the loader).
@@ -159,7 +159,7 @@ namespace glint::bake {
 int runLut(const LutOptions& options) {
   try {
     bakeLut(options);
-  } catch (const Failure& failure) {
+  } catch (const LutFailure& failure) {
     return failure.exitCode;
   } catch (const std::exception& error) {  // OpenImageIO or the standard library, e.g. out of memory
     std::fprintf(stderr, "glint-bake lut: %s\n", error.what());

@@ -10,9 +10,10 @@
 #include "tool_cli.h"
 
 // The map the tool reads without --map: examples/CMakeLists.txt defines it for glint_tool_options and
-// everything that links it, so that every translation unit sees the same default.
+// everything that links it, so that every translation unit sees the same default (no fallback here, which
+// would give ToksvigCompareOptions two definitions).
 #ifndef GLINT_DEFAULT_NORMAL_MAP
-#define GLINT_DEFAULT_NORMAL_MAP ""
+#error "GLINT_DEFAULT_NORMAL_MAP: link glint_tool_options, which defines it"
 #endif
 
 namespace glint::tools {

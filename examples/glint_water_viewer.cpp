@@ -425,9 +425,10 @@ int main(int argc, char** argv) {
         std::ofstream(options.marker) << frame + 1 << "\n";
         markerWritten = true;
         // Hold the frame (no new one is drawn) until the test has captured it and removed the marker,
-        // or for a minute at most.
+        // for a minute at most, or until the window is closed or Esc pressed.
         const auto held = std::chrono::steady_clock::now();
-        while (std::filesystem::exists(options.marker) && !glfwWindowShouldClose(window) &&
+        std::error_code error;
+        while (std::filesystem::exists(options.marker, error) && !glfwWindowShouldClose(window) && !g_keys.quit &&
                std::chrono::steady_clock::now() - held < std::chrono::seconds(60))
           glfwWaitEventsTimeout(0.05);
       }

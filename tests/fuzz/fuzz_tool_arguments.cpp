@@ -1,13 +1,14 @@
 // Fuzz target: the command lines of glint's tools, parsed exactly as each tool parses them (its
-// parse<Tool>Arguments, examples/<tool>_options.h, from the library glint_tool_options). Whatever the arguments, parsing must not crash or
+// parse<Tool>Arguments, examples/glint_<tool>_options.h, from the library glint_tool_options). Whatever the arguments, parsing must not crash or
 // throw, and must end in one of three ways: run (nothing printed), --help (the help on stdout, exit 0),
 // or bad input (exactly one line on stderr that starts with the tool's name and ": ", or with the tool's
-// name, a subcommand and ": " as in "glint-bake lut: ...", and a non-zero exit).
+// name, one of its subcommands and ": " as in "glint-bake lut: ...", and a non-zero exit).
 // Input: one byte that picks the tool, then its arguments separated by '\0'.
 //
 // A new tool plugs in with one line in kTools: {"glint-wave", &parse<glint::tools::WaveOptions,
-// glint::tools::parseWaveArguments>}, at the end (the seeds' first bytes pick by index), and its options
-// header included below.
+// glint::tools::parseWaveArguments>}, and its options header included below. The first byte picks a tool
+// modulo the number of tools, so a new tool goes at the end: the seeds' and regressions' first bytes are
+// below the count and keep their tool.
 #include <sstream>
 #include <string>
 #include <vector>
@@ -37,6 +38,7 @@ ParseOutcome parse(const std::vector<std::string>& arguments, std::ostream& out,
 struct Tool {
   const char* name;
   ParseFunction parse;
+  std::vector<std::string> subcommands = {};  // that may follow the name in an error line
 };
 
 const Tool kTools[] = {
@@ -45,7 +47,7 @@ const Tool kTools[] = {
     {"glint-water", &parse<glint::tools::WaterOptions, glint::tools::parseWaterArguments>},
     {"glint-bench", &parse<glint::tools::BenchOptions, glint::tools::parseBenchArguments>},
     {"glint-toksvig-compare", &parse<glint::tools::ToksvigCompareOptions, glint::tools::parseToksvigCompareArguments>},
-    {"glint-bake", &parse<glint::tools::BakeOptions, glint::tools::parseBakeArguments>},
+    {"glint-bake", &parse<glint::tools::BakeOptions, glint::tools::parseBakeArguments>, {"mips", "lut"}},
     {"glint-water-viewer", &parse<glint::tools::WaterViewerOptions, glint::tools::parseWaterViewerArguments>},
 };
 
@@ -78,11 +80,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     GLINT_FUZZ_CHECK(out.str().empty(), "%s: bad input also printed to stdout", tool.name);
     GLINT_FUZZ_CHECK(error.size() > 1 && error.back() == '\n' && error.find('\n') == error.size() - 1,
                      "%s: bad input must print exactly one line, printed '%s'", tool.name, error.c_str());
-    const std::string name = tool.name;
-    const size_t colon = error.find(": ");
-    const bool named = error.rfind(name, 0) == 0 && colon != std::string::npos &&
-                       (colon == name.size() ||
-                        (error[name.size()] == ' ' && error.find_first_of(" :", name.size() + 1) == colon));
+    bool named = error.rfind(std::string(tool.name) + ": ", 0) == 0;
+    for (const std::string& subcommand : tool.subcommands)
+      named = named || error.rfind(std::string(tool.name) + " " + subcommand + ": ", 0) == 0;
     GLINT_FUZZ_CHECK(named, "%s: the line does not start with the tool (and a subcommand): '%s'", tool.name,
                      error.c_str());
   }
