@@ -10,7 +10,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <exception>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,15 +20,7 @@ namespace {
 
 using LutOptions = glint::tools::BakeLutOptions;
 
-// A failure: its line is printed, the exit code is what is left to report.
-struct LutFailure {
-  int exitCode;
-};
-
-[[noreturn]] void fail(const std::string& message, int code = 1) {
-  std::fprintf(stderr, "glint-bake lut: %s\n", message.c_str());
-  throw LutFailure{code};
-}
+[[noreturn]] void fail(const std::string& message, int code = 1) { throw glint::bake::Failure{message, code}; }
 
 // Timestamps around the bake, through the device's own functions (tools never link the loader).
 struct Timestamps {
@@ -74,7 +65,11 @@ struct Timestamps {
   }
 };
 
-void bakeLut(const LutOptions& options) {
+}  // namespace
+
+namespace glint::bake {
+
+void runLut(const LutOptions& options) {
   const std::vector<float>& exponents = options.exponents;
   glint::SpecularLutDesc desc;
   desc.exponents = exponents;
@@ -150,22 +145,6 @@ void bakeLut(const LutOptions& options) {
   glint::Status written = glint::io::writeSubimages(options.out, images, std::span(&channel, 1));
   if (!written) fail(written.message());
   std::printf("wrote %s (%zu subimage(s))\n", options.out.c_str(), images.size());
-}
-
-}  // namespace
-
-namespace glint::bake {
-
-int runLut(const LutOptions& options) {
-  try {
-    bakeLut(options);
-  } catch (const LutFailure& failure) {
-    return failure.exitCode;
-  } catch (const std::exception& error) {  // OpenImageIO or the standard library, e.g. out of memory
-    std::fprintf(stderr, "glint-bake lut: %s\n", error.what());
-    return 1;
-  }
-  return 0;
 }
 
 }  // namespace glint::bake

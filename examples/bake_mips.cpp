@@ -18,7 +18,6 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
-#include <exception>
 #include <map>
 #include <memory>
 #include <optional>
@@ -32,11 +31,7 @@ namespace {
 using namespace glint;
 
 using MipsOptions = tools::BakeMipsOptions;
-
-// A failure: one line on stderr, exit code 1.
-struct Failure {
-  std::string message;
-};
+using bake::Failure;
 
 struct Chains {
   std::vector<reference::MipLevel> normals, factor, alpha;
@@ -239,42 +234,32 @@ std::vector<io::FloatImage> toImages(const Chains& chains) {
 
 namespace glint::bake {
 
-// A failure prints one line (bake_commands.h).
-int runMips(const MipsOptions& options) {
-  try {
-    NormalDecoding decoding;
-    const io::NormalMapFile map = orFail(io::readNormalMap(options.input, encodingFromName(options.encoding)));
-    decoding.encoding = map.encoding;
-    decoding.green = options.green == "directx" ? GreenConvention::directX : GreenConvention::openGL;
-    decoding.renormalize = !options.noRenormalize;
-    progress(options, "'" + options.input + "': " + std::to_string(map.width) + " x " + std::to_string(map.height) +
-                          ", " + std::to_string(map.fileChannels) + "-channel " + map.fileType + ", read as " +
-                          toString(map.encoding));
-    const std::vector<float> roughness = options.roughnessMap.empty() ? std::vector<float>{} : readRoughness(options, map);
+void runMips(const MipsOptions& options) {
+  NormalDecoding decoding;
+  const io::NormalMapFile map = orFail(io::readNormalMap(options.input, encodingFromName(options.encoding)));
+  decoding.encoding = map.encoding;
+  decoding.green = options.green == "directx" ? GreenConvention::directX : GreenConvention::openGL;
+  decoding.renormalize = !options.noRenormalize;
+  progress(options, "'" + options.input + "': " + std::to_string(map.width) + " x " + std::to_string(map.height) +
+                        ", " + std::to_string(map.fileChannels) + "-channel " + map.fileType + ", read as " +
+                        toString(map.encoding));
+  const std::vector<float> roughness = options.roughnessMap.empty() ? std::vector<float>{} : readRoughness(options, map);
 
-    const Chains chains = options.cpu ? bakeOnCpu(options, map, decoding, roughness) : bakeOnGpu(options, map, decoding, roughness);
+  const Chains chains = options.cpu ? bakeOnCpu(options, map, decoding, roughness) : bakeOnGpu(options, map, decoding, roughness);
 
-    std::vector<std::string> names = {"R", "G", "B", "A"};
-    if (!chains.factor.empty()) {
-      names.push_back("toksvig.ft");
-      names.push_back("toksvig.fts");
-    }
-    orFail(io::writeSubimages(options.output, toImages(chains), names));
-    progress(options, "wrote '" + options.output + "'");
-    if (!chains.alpha.empty()) {
-      std::vector<io::FloatImage> alpha;
-      for (const reference::MipLevel& level : chains.alpha) alpha.push_back({level.width, level.height, 1, level.texels});
-      orFail(io::writeSubimages(options.roughnessOutput, alpha));
-      progress(options, "wrote '" + options.roughnessOutput + "' (GGX alpha' in Y)");
-    }
-  } catch (const Failure& failure) {
-    std::fprintf(stderr, "glint-bake mips: %s\n", failure.message.c_str());
-    return 1;
-  } catch (const std::exception& error) {  // OpenImageIO or the standard library, e.g. out of memory
-    std::fprintf(stderr, "glint-bake mips: %s\n", error.what());
-    return 1;
+  std::vector<std::string> names = {"R", "G", "B", "A"};
+  if (!chains.factor.empty()) {
+    names.push_back("toksvig.ft");
+    names.push_back("toksvig.fts");
   }
-  return 0;
+  orFail(io::writeSubimages(options.output, toImages(chains), names));
+  progress(options, "wrote '" + options.output + "'");
+  if (!chains.alpha.empty()) {
+    std::vector<io::FloatImage> alpha;
+    for (const reference::MipLevel& level : chains.alpha) alpha.push_back({level.width, level.height, 1, level.texels});
+    orFail(io::writeSubimages(options.roughnessOutput, alpha));
+    progress(options, "wrote '" + options.roughnessOutput + "' (GGX alpha' in Y)");
+  }
 }
 
 }  // namespace glint::bake

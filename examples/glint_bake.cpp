@@ -1,5 +1,7 @@
 // glint-bake: offline baking for asset pipelines. Each subcommand lives in its own bake_<name>.cpp; this
-// file only parses (glint_bake_options.h) and dispatches.
+// file only parses (glint_bake_options.h), dispatches and reports a failure as one line.
+#include <cstdio>
+#include <exception>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -7,13 +9,23 @@
 #include "bake_commands.h"
 
 int main(int argc, char** argv) {
+  using Command = glint::tools::BakeOptions::Command;
   glint::tools::BakeOptions options;
   const glint::tools::ParseOutcome parsed =
       glint::tools::parseBakeArguments(std::vector<std::string>(argv + 1, argv + argc), options, std::cout, std::cerr);
   if (!parsed.run) return parsed.exitCode;
-  switch (options.command) {
-    case glint::tools::BakeOptions::Command::mips: return glint::bake::runMips(options.mips);
-    case glint::tools::BakeOptions::Command::lut: return glint::bake::runLut(options.lut);
+  const char* command = options.command == Command::mips ? "mips" : "lut";
+  try {
+    if (options.command == Command::mips)
+      glint::bake::runMips(options.mips);
+    else
+      glint::bake::runLut(options.lut);
+  } catch (const glint::bake::Failure& failure) {
+    std::fprintf(stderr, "glint-bake %s: %s\n", command, failure.message.c_str());
+    return failure.exitCode;
+  } catch (const std::exception& error) {  // OpenImageIO or the standard library, e.g. out of memory
+    std::fprintf(stderr, "glint-bake %s: %s\n", command, error.what());
+    return 1;
   }
-  return 1;
+  return 0;
 }

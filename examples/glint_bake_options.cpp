@@ -40,7 +40,7 @@ void addMipsOptions(CLI::App& mips, BakeMipsOptions& o) {
   mips.add_option("--path", o.path, "GPU algorithm: single-pass or per-level (the same result)")
       ->check(CLI::IsMember({"single-pass", "per-level"}))
       ->capture_default_str();
-  mips.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  addDeviceOption(mips, o.device);
   mips.add_flag("--validate", o.validate, "run with the Khronos validation layer; any message fails");
   mips.add_option("--time", o.timeRuns, "also time N more runs of the GPU chain beside the CPU reference");
   mips.add_flag("--quiet", o.quiet, "print nothing but errors");
@@ -99,7 +99,7 @@ ParseOutcome parseBakeArguments(const std::vector<std::string>& arguments, BakeO
   lut->add_option("--layout", lutOptions.layout, "seed (the slide's x, y axes) or warped (glint's)")
       ->capture_default_str();
   lut->add_option("--out", lutOptions.out, "output file with one subimage per exponent (.exr or .tif)")->required();
-  lut->add_option("--device", lutOptions.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  addDeviceOption(*lut, lutOptions.device);
   lut->add_flag("--validate", lutOptions.validation, "enable the Khronos validation layer");
 
   const ParseOutcome outcome = parseCommandLine(app, arguments, out, err);

@@ -26,7 +26,7 @@ ParseOutcome parseBenchArguments(const std::vector<std::string>& arguments, Benc
                  "threads that create the start-up objects: 1 (one after another, the default) or 2 (WaveSim on a second "
                  "thread while ToksvigMipGenerator and SpecularLutBaker are made on the first, as an engine's job system would)")
       ->check(CLI::Range(1u, 2u));
-  app.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  addDeviceOption(app, o.device);
   app.add_flag("--validate", o.validation,
                "Khronos validation and synchronization validation; any message fails the run (the figures then "
                "include the layer's cost)");

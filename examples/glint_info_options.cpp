@@ -7,7 +7,7 @@ namespace glint::tools {
 ParseOutcome parseInfoArguments(const std::vector<std::string>& arguments, InfoOptions& options,
                                 std::ostream& out, std::ostream& err) {
   CLI::App app{"Shows the device glint's headless tools use and what glint needs of a device.", "glint-info"};
-  app.add_option("--device", options.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  addDeviceOption(app, options.device);
   app.add_flag("--validate", options.validation, "enable the Khronos validation layer");
   return parseCommandLine(app, arguments, out, err);
 }

@@ -19,7 +19,7 @@ ParseOutcome parseToksvigCompareArguments(const std::vector<std::string>& argume
   app.add_option("--json", options.json, "write the table as JSON to this file");
   app.add_option("--max-gain-loss", options.maxGainLoss,
                  "fail (exit 3) if the library path's gain is more than this fraction below float64's");
-  app.add_option("--device", options.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  addDeviceOption(app, options.device);
   app.add_flag("--validate", options.validation, "enable the Khronos validation layer");
   app.add_option("--png", options.png, "render the before/after image to this PNG");
   app.add_option("--panel-width", options.panelWidth, "image: width of each of the 4 panels")->capture_default_str();

@@ -13,7 +13,7 @@ ParseOutcome parseWaterArguments(const std::vector<std::string>& arguments, Wate
   app.add_option("--every", o.every, "write every k-th frame (and always the last)")->check(CLI::Range(1u, 1000000u));
   app.add_option("--grid", o.grid, "simulation cells per side")->check(CLI::Range(8u, 4096u));
   app.add_option("--out", o.out, "directory for the PNG frames");
-  app.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  addDeviceOption(app, o.device);
   app.add_flag("--validate", o.validation, "Khronos validation and synchronization validation; any message fails the run");
   app.add_flag("--no-boat", o.noBoat, "no boat (for comparisons)");
   app.add_flag("--no-rain", o.noRain, "no rain");

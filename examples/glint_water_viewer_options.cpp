@@ -13,7 +13,7 @@ ParseOutcome parseWaterViewerArguments(const std::vector<std::string>& arguments
   app.add_option("--frames", o.frames, "render this many frames, then exit (0: until the window closes)");
   app.add_option("--screenshot-frame", o.screenshotFrame, "after this frame, write --marker and show the frame until the marker is removed");
   app.add_option("--marker", o.marker, "file written after --screenshot-frame (for tests that capture the window, then remove it)");
-  app.add_option("--device", o.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  addDeviceOption(app, o.device);
   app.add_flag("--validate", o.validation, "enable the Khronos validation layer (and synchronization validation)");
   return parseCommandLine(app, arguments, out, err);
 }

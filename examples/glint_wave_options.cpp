@@ -23,7 +23,7 @@ ParseOutcome parseWaveArguments(const std::vector<std::string>& arguments, WaveO
   app.add_option("--obstacles", options.obstacles,
                  "obstacle mask image of the grid's size: first channel > 0.5 is an obstacle");
   app.add_option("--out", options.out, "final height: a single-channel 32-bit float EXR")->required();
-  app.add_option("--device", options.device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+  addDeviceOption(app, options.device);
   app.add_flag("--quiet", options.quiet, "no progress and no summary");
   app.add_flag("--validate", options.validation,
                "Khronos validation and synchronization validation; any message fails the run");

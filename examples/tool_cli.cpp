@@ -41,6 +41,10 @@ ParseOutcome parseCommandLine(CLI::App& app, const std::vector<std::string>& arg
   return {true, 0};
 }
 
+void addDeviceOption(CLI::App& app, std::string& device) {
+  app.add_option("--device", device, "device index or part of its name (default: GLINT_DEVICE, else lavapipe)");
+}
+
 ParseOutcome badArgument(const std::string& who, const std::string& problem, std::ostream& err, int exitCode) {
   err << who << ": " << oneLine(problem) << "\n";
   return {false, exitCode};

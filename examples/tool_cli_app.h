@@ -18,6 +18,9 @@ namespace glint::tools {
 ParseOutcome parseCommandLine(CLI::App& app, const std::vector<std::string>& arguments, std::ostream& out,
                               std::ostream& err);
 
+// --device, as every tool that opens a device takes it (glint::HeadlessDesc::device).
+void addDeviceOption(CLI::App& app, std::string& device);
+
 // A check of the parsed values that CLI11 cannot express: one line, "<who>: <problem>", as a parse
 // error prints it; `who` is the tool's name (or the tool and its subcommand).
 ParseOutcome badArgument(const std::string& who, const std::string& problem, std::ostream& err, int exitCode = 1);
