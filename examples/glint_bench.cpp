@@ -855,28 +855,29 @@ int main(int argc, char** argv) {
       lutCpuMs = median(cpuMs);
     }
 
-    // The table.
-    std::printf("\nWaveSim step, GPU timestamps, median of %u runs (plain: reflective edges + damping; full: sponge edges, "
-                "obstacles, damping; bare: examples/bench/bench_bare_step.comp; CPU: glint::reference::WaveReference):\n", runs);
-    std::printf("  (plain and full: one step per dispatch; blocked: full with substepsPerDispatch = %u, blockedKernel %s)\n",
-                blockedSubsteps, options.blockedKernel.c_str());
-    std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "grid", "steps", "bare", "WaveSim",
-                "full", "blocked", "CPU", "Wave/bare", "full/bare", "blk/bare", "ms/step", "growth", "ns/cell", "B/cell");
-    std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "", "", "Mcell/s", "Mcell/s",
-                "Mcell/s", "Mcell/s", "Mcell/s", "", "", "", "WaveSim", "vs 128^2", "WaveSim", "WaveSim");
-    for (const WaveRow& row : rows) {
-      const double growth = row.waveMsPerStep / rows[0].waveMsPerStep;
-      const double cellRatio = double(row.size) * row.size / (double(rows[0].size) * rows[0].size);
-      std::printf("%6u %6u | %9.1f %9.1f %9.1f %9.1f %9.1f | %8.2f %8.2f %8.2f | %9.4f %4.0fx/%-4.0f | %9.2f | %8.2f\n",
-                  row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep) * 1e-6,
-                  row.cellsPerSecond(row.waveMsPerStep) * 1e-6, row.cellsPerSecond(row.waveFullMsPerStep) * 1e-6,
-                  row.cellsPerSecond(row.blockedMsPerStep) * 1e-6, row.cellsPerSecond(row.cpuMsPerStep) * 1e-6, row.ratio,
-                  row.fullRatio, row.blockedRatio, row.waveMsPerStep, growth, cellRatio, row.waveMsPerStep * 1e6 / (double(row.size) * row.size),
-                  double(row.waveBytes) / (double(row.size) * row.size));
-    }
-    std::printf("  (growth: time per step relative to 128^2 / cell count relative to 128^2)\n");
     std::printf("\ntimestamp cost: %.3f ms between two back-to-back timestamps (each interval below carries one)\n",
                 timestampOverheadMs);
+    // The table, and the frame figures: only what this run timed (--only toksvig times neither).
+    if (timeWater) {
+      std::printf("\nWaveSim step, GPU timestamps, median of %u runs (plain: reflective edges + damping; full: sponge edges, "
+                  "obstacles, damping; bare: examples/bench/bench_bare_step.comp; CPU: glint::reference::WaveReference):\n", runs);
+      std::printf("  (plain and full: one step per dispatch; blocked: full with substepsPerDispatch = %u, blockedKernel %s)\n",
+                  blockedSubsteps, options.blockedKernel.c_str());
+      std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "grid", "steps", "bare", "WaveSim",
+                  "full", "blocked", "CPU", "Wave/bare", "full/bare", "blk/bare", "ms/step", "growth", "ns/cell", "B/cell");
+      std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "", "", "Mcell/s", "Mcell/s",
+                  "Mcell/s", "Mcell/s", "Mcell/s", "", "", "", "WaveSim", "vs 128^2", "WaveSim", "WaveSim");
+      for (const WaveRow& row : rows) {
+        const double growth = row.waveMsPerStep / rows[0].waveMsPerStep;
+        const double cellRatio = double(row.size) * row.size / (double(rows[0].size) * rows[0].size);
+        std::printf("%6u %6u | %9.1f %9.1f %9.1f %9.1f %9.1f | %8.2f %8.2f %8.2f | %9.4f %4.0fx/%-4.0f | %9.2f | %8.2f\n",
+                    row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep) * 1e-6,
+                    row.cellsPerSecond(row.waveMsPerStep) * 1e-6, row.cellsPerSecond(row.waveFullMsPerStep) * 1e-6,
+                    row.cellsPerSecond(row.blockedMsPerStep) * 1e-6, row.cellsPerSecond(row.cpuMsPerStep) * 1e-6, row.ratio,
+                    row.fullRatio, row.blockedRatio, row.waveMsPerStep, growth, cellRatio, row.waveMsPerStep * 1e6 / (double(row.size) * row.size),
+                    double(row.waveBytes) / (double(row.size) * row.size));
+    }
+    std::printf("  (growth: time per step relative to 128^2 / cell count relative to 128^2)\n");
     std::printf("1280 x 720 pond frame, 128 x 128 seed grid, median of %u frames: simulation %.3f ms + publish %.3f ms "
                 "= %.3f ms of %.2f ms (%.2f%%), each stage with one timestamp's cost (the pond asks for "
                 "substepsPerDispatch = %u)\n",
@@ -884,14 +885,15 @@ int main(int argc, char** argv) {
     std::printf("seed configuration (the pond's simulation alone, %u frames a batch, timestamp cost removed): %.3f ms a frame, "
                 "%.2f%% of the pond frame  [target <= 0.5 ms, < 5%%]\n",
                 kSeedBatch, seedMs, 100.0 * seedShare);
+    }
     if (!waveOnly) {
-    std::printf("ToksvigMipGenerator 2048 x 2048 RGBA8, %u levels: GPU %.2f ms, CPU reference %.1f ms  [target <= 20 ms]; "
-                "create %.1f ms, holds %llu bytes\n",
-                toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
-    for (const ToksvigVariant& v : toksvigVariants)
-      std::printf("  %-10s (block side %2u): chain %.2f ms, pipeline compilation %.1f ms\n",
-                  v.path == glint::MipPath::singlePass ? "singlePass" : "perLevel", v.blockSide, v.gpuMs, v.pipelineMs);
-    std::printf("SpecularLutBaker 3 exponents x 128 x 128: GPU %.3f ms, CPU reference %.2f ms  [target <= 5 ms]\n", lutGpuMs, lutCpuMs);
+      std::printf("ToksvigMipGenerator 2048 x 2048 RGBA8, %u levels: GPU %.2f ms, CPU reference %.1f ms  [target <= 20 ms]; "
+                  "create %.1f ms, holds %llu bytes\n",
+                  toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
+      for (const ToksvigVariant& v : toksvigVariants)
+        std::printf("  %-10s (block side %2u): chain %.2f ms, pipeline compilation %.1f ms\n",
+                    v.path == glint::MipPath::singlePass ? "singlePass" : "perLevel", v.blockSide, v.gpuMs, v.pipelineMs);
+      std::printf("SpecularLutBaker 3 exponents x 128 x 128: GPU %.3f ms, CPU reference %.2f ms  [target <= 5 ms]\n", lutGpuMs, lutCpuMs);
     }
     std::printf("start-up (Context + one of each object): %.2f ms  [target <= 50 ms]\n", startup.totalMs());
 
@@ -899,20 +901,21 @@ int main(int argc, char** argv) {
     if (!jsonPath.empty()) {
       std::FILE* file = openJson();
       std::fprintf(file, "  \"timestamp_overhead_ms\": %.6g,\n", timestampOverheadMs);
-      std::fprintf(file, "  \"wave_step\": [\n");
-      for (size_t i = 0; i < rows.size(); ++i) {
-        const WaveRow& row = rows[i];
-        std::fprintf(file,
-                     "    {\"size\": %u, \"steps\": %u, \"bare_cells_per_s\": %.6g, \"wavesim_cells_per_s\": %.6g, "
-                     "\"wavesim_full_cells_per_s\": %.6g, \"cpu_reference_cells_per_s\": %.6g, \"wavesim_over_bare\": %.4f, "
-                     "\"wavesim_full_over_bare\": %.4f, \"wavesim_blocked_cells_per_s\": %.6g, \"wavesim_blocked_over_bare\": %.4f, "
-                     "\"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
-                     "\"wavesim_bytes_per_cell\": %.4f}%s\n",
-                     row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep), row.cellsPerSecond(row.waveMsPerStep),
-                     row.cellsPerSecond(row.waveFullMsPerStep), row.cellsPerSecond(row.cpuMsPerStep), row.ratio, row.fullRatio,
-                     row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio,
-                     row.waveMsPerStep, (unsigned long long)row.waveBytes,
-                     double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
+      if (timeWater) {
+        std::fprintf(file, "  \"wave_step\": [\n");
+        for (size_t i = 0; i < rows.size(); ++i) {
+          const WaveRow& row = rows[i];
+          std::fprintf(file,
+                       "    {\"size\": %u, \"steps\": %u, \"bare_cells_per_s\": %.6g, \"wavesim_cells_per_s\": %.6g, "
+                       "\"wavesim_full_cells_per_s\": %.6g, \"cpu_reference_cells_per_s\": %.6g, \"wavesim_over_bare\": %.4f, "
+                       "\"wavesim_full_over_bare\": %.4f, \"wavesim_blocked_cells_per_s\": %.6g, \"wavesim_blocked_over_bare\": %.4f, "
+                       "\"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
+                       "\"wavesim_bytes_per_cell\": %.4f}%s\n",
+                       row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep), row.cellsPerSecond(row.waveMsPerStep),
+                       row.cellsPerSecond(row.waveFullMsPerStep), row.cellsPerSecond(row.cpuMsPerStep), row.ratio, row.fullRatio,
+                       row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio,
+                       row.waveMsPerStep, (unsigned long long)row.waveBytes,
+                       double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
       }
       std::fprintf(file, "  ],\n");
       std::fprintf(file,
@@ -922,20 +925,23 @@ int main(int argc, char** argv) {
                    "\"pond_substeps_per_dispatch\": %u},\n",
                    timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare, kSeedBatch, seedMs,
                    seedShare, pondSubsteps);
-      std::fprintf(file,
-                   "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g, "
-                   "\"create_ms\": %.6g, \"bytes\": %llu},\n",
-                   toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
-      std::fprintf(file, "  \"toksvig_variants\": [\n");
-      for (size_t i = 0; i < toksvigVariants.size(); ++i) {
-        const ToksvigVariant& v = toksvigVariants[i];
-        std::fprintf(file, "    {\"path\": %s, \"block_side\": %u, \"gpu_ms\": %.6g, \"pipeline_ms\": %.6g}%s\n",
-                     v.path == glint::MipPath::singlePass ? "\"singlePass\"" : "\"perLevel\"", v.blockSide, v.gpuMs,
-                     v.pipelineMs, i + 1 < toksvigVariants.size() ? "," : "");
+      }
+      if (!waveOnly) {
+        std::fprintf(file,
+                     "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g, "
+                     "\"create_ms\": %.6g, \"bytes\": %llu},\n",
+                     toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
+        std::fprintf(file, "  \"toksvig_variants\": [\n");
+        for (size_t i = 0; i < toksvigVariants.size(); ++i) {
+          const ToksvigVariant& v = toksvigVariants[i];
+          std::fprintf(file, "    {\"path\": %s, \"block_side\": %u, \"gpu_ms\": %.6g, \"pipeline_ms\": %.6g}%s\n",
+                       v.path == glint::MipPath::singlePass ? "\"singlePass\"" : "\"perLevel\"", v.blockSide, v.gpuMs,
+                       v.pipelineMs, i + 1 < toksvigVariants.size() ? "," : "");
       }
       std::fprintf(file, "  ],\n");
       std::fprintf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
                    lutGpuMs, lutCpuMs);
+      }
       closeJsonWithStartup(file);
     }
     return 0;
