@@ -107,9 +107,8 @@ set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRO
 
 # The water demo, checked the way a person would look at it (label `water`).
 if(TARGET glint-water)
-  find_package(CLI11 CONFIG REQUIRED)
   add_executable(water-check water_check.cpp)
-  target_link_libraries(water-check PRIVATE pond glint::io CLI11::CLI11)
+  target_link_libraries(water-check PRIVATE pond glint::io)
   add_test(NAME water.frames_and_wake
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/water/water_frames_test.sh $<TARGET_FILE:glint-water>
             $<TARGET_FILE:water-check> ${CMAKE_CURRENT_BINARY_DIR}/output/water)

@@ -1,20 +1,20 @@
 // water-check: checks the pond demo's output images for what a broken renderer would get wrong.
 //
-//   water-check frames A.png B.png                  two frames of one run: a real picture (not one
-//                                                   colour), with water, and the water moved between them
-//   water-check wake BOAT.png NOBOAT.png --frame N --width W --height H
-//                                                   the same frame with and without the boat: the
-//                                                   difference lies along the boat's recent path
-//   water-check window SHOT.xwd --width W --height H --png OUT.png
-//                                                   a screenshot (X window dump) of the viewer shows water
-// Prints what it measured; exits non-zero with the reason when a check fails.
+//   water-check frames A.png B.png               two frames of one run: a real picture (not one colour),
+//                                                with water, and the water moved between them
+//   water-check wake BOAT.png NOBOAT.png N W H    frame N (60 per second), W x H, with and without the
+//                                                boat: the difference lies along the boat's recent path
+//   water-check window SHOT.xwd W H [OUT.png]    a screenshot (X window dump) of the viewer, cropped to
+//                                                W x H, shows water; OUT.png: also written as a PNG
+// Prints what it measured; exits non-zero with the reason when a check fails. Like the other checkers
+// the tests run (check_lut_file, check_mips_files), it takes its arguments by position.
 #include <glint/io.h>
 
-#include <CLI/CLI.hpp>
 #include <glm/glm.hpp>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -139,31 +139,34 @@ glm::vec2 project(glm::vec2 xz, uint32_t width, uint32_t height) {
   return {(ndc.x * 0.5f + 0.5f) * float(width), (ndc.y * 0.5f + 0.5f) * float(height)};
 }
 
+// A whole number in 1..100000 (a frame number or a size), or an exception naming the argument.
+uint32_t count(const char* text, const char* what) {
+  char* end = nullptr;
+  const unsigned long value = std::strtoul(text, &end, 10);
+  if (end == text || *end != '\0' || text[0] == '-' || value < 1 || value > 100000)
+    throw std::runtime_error(std::string(what) + " '" + text + "': not a whole number in 1..100000");
+  return uint32_t(value);
+}
+
+int usage() {
+  std::fprintf(stderr,
+               "usage: water-check frames A.png B.png\n"
+               "       water-check wake BOAT.png NOBOAT.png FRAME WIDTH HEIGHT\n"
+               "       water-check window SHOT.xwd WIDTH HEIGHT [OUT.png]\n");
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Checks the pond demo's images."};
-  app.require_subcommand(1);
-  std::string a, b, png;
-  uint32_t frame = 0, width = 0, height = 0;
-  CLI::App* frames = app.add_subcommand("frames", "two frames of one run");
-  frames->add_option("first", a)->required();
-  frames->add_option("second", b)->required();
-  CLI::App* wake = app.add_subcommand("wake", "with and without the boat");
-  wake->add_option("boat", a)->required();
-  wake->add_option("noboat", b)->required();
-  wake->add_option("--frame", frame, "the frame number (60 per second)")->required();
-  CLI::App* window = app.add_subcommand("window", "a screenshot of the viewer");
-  window->add_option("xwd", a)->required();
-  window->add_option("--png", png, "also write the window as a PNG here");
-  for (CLI::App* command : {wake, window}) {
-    command->add_option("--width", width)->required();
-    command->add_option("--height", height)->required();
-  }
-  CLI11_PARSE(app, argc, argv);
-
+  const std::string command = argc > 1 ? argv[1] : "";
+  const bool isFrames = command == "frames" && argc == 4;
+  const bool isWake = command == "wake" && argc == 7;
+  const bool isWindow = command == "window" && (argc == 5 || argc == 6);
+  if (!isFrames && !isWake && !isWindow) return usage();
+  const std::string a = argv[2], b = isWindow ? "" : argv[3], png = argc == 6 && isWindow ? argv[5] : "";
   try {
-    if (frames->parsed()) {
+    if (isFrames) {
       const Rgb first = load(a), second = load(b);
       if (int r = checkPicture(first, a) + checkPicture(second, b); r != 0) return 1;
       if (first.width != second.width || first.height != second.height) return fail("the frames differ in size");
@@ -180,7 +183,8 @@ int main(int argc, char** argv) {
       if (waterDiff < 0.004) return fail("the water did not change between the frames");
       return 0;
     }
-    if (wake->parsed()) {
+    if (isWake) {
+      const uint32_t frame = count(argv[4], "FRAME"), width = count(argv[5], "WIDTH"), height = count(argv[6], "HEIGHT");
       const Rgb withBoat = load(a), without = load(b);
       if (withBoat.width != width || without.width != width) return fail("the images are not --width wide");
       // Points along the path the boat took during the last 2.5 s, excluding where it is now.
@@ -215,7 +219,7 @@ int main(int argc, char** argv) {
       if (nearDiff < 3 * farDiff) return fail("the difference is not concentrated along the boat's path");
       return 0;
     }
-    const Rgb shot = crop(readXwd(a), width, height);
+    const Rgb shot = crop(readXwd(a), count(argv[3], "WIDTH"), count(argv[4], "HEIGHT"));
     if (!png.empty()) {
       glint::io::FloatImage image{shot.width, shot.height, 3, shot.pixels};
       if (glint::Status s = glint::io::writeImage(png, image); !s) return fail(s.message());

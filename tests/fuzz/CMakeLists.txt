@@ -1,8 +1,12 @@
-# Fuzz targets (see README.md). Each target is a LLVMFuzzerTestOneInput in one .cpp, built twice:
-# - always, with replay_main.cpp, as glint-fuzz-replay-<target>: the test fuzz.<target>.replay runs it on
+# Fuzz targets (see README.md). Each target is a LLVMFuzzerTestOneInput in one .cpp, compiled once (an
+# object library) and linked into:
+# - always, with replay_main.cpp, glint-fuzz-replay-<target>: the test fuzz.<target>.replay runs it on
 #   regressions/<target>/ (every input that once made a fuzzer fail) and corpus/<target>/ (the seeds);
-# - with GLINT_BUILD_FUZZERS (the sanitize preset: clang, -fsanitize=fuzzer,address,undefined), as
-#   glint-fuzz-<target>: the test fuzz.<target> (label fuzz) fuzzes it for GLINT_FUZZ_SECONDS.
+# - with GLINT_BUILD_FUZZERS (the sanitize preset: clang, -fsanitize=fuzzer,address,undefined),
+#   glint-fuzz-<target>: the test fuzz.<target> (label fuzz) fuzzes it for GLINT_FUZZ_SECONDS. That build
+#   compiles everything with libFuzzer's coverage (-fsanitize=fuzzer-no-link, the top-level CMakeLists);
+#   the replay links the same objects without libFuzzer, its coverage calls taken by the sanitizer
+#   runtime's no-op defaults.
 #
 # glint_add_fuzz_target(<target> SOURCES <files> [LIBRARIES <targets>] [INCLUDE_DIRECTORIES <dirs>]
 #                       [COMPILE_OPTIONS <options>])
@@ -11,30 +15,36 @@ if(GLINT_BUILD_FUZZERS)
   add_custom_target(glint-fuzzers)
 endif()
 
+# replay_main.cpp, compiled once for every replay.
+add_library(glint_fuzz_replay_main OBJECT replay_main.cpp)
+target_compile_options(glint_fuzz_replay_main PRIVATE -Wall -Wextra)
+target_compile_features(glint_fuzz_replay_main PRIVATE cxx_std_20)
+
 function(glint_add_fuzz_target target)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBRARIES;INCLUDE_DIRECTORIES;COMPILE_OPTIONS;FUZZER_OPTIONS")
   set(corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target})
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${target})
   set(environment ${GLINT_TEST_ENVIRONMENT} ${GLINT_SANITIZER_ENVIRONMENT})
 
+  set(objects glint-fuzz-objects-${target})
+  add_library(${objects} OBJECT ${arg_SOURCES})
+  target_link_libraries(${objects} PUBLIC ${arg_LIBRARIES})
+  target_include_directories(${objects} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${arg_INCLUDE_DIRECTORIES})
+  target_compile_options(${objects} PRIVATE -Wall -Wextra ${arg_COMPILE_OPTIONS})
+  target_compile_features(${objects} PRIVATE cxx_std_20)
+
   set(replay glint-fuzz-replay-${target})
-  add_executable(${replay} replay_main.cpp ${arg_SOURCES})
-  target_link_libraries(${replay} PRIVATE ${arg_LIBRARIES})
-  target_include_directories(${replay} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${arg_INCLUDE_DIRECTORIES})
-  target_compile_options(${replay} PRIVATE -Wall -Wextra ${arg_COMPILE_OPTIONS})
-  target_compile_features(${replay} PRIVATE cxx_std_20)
+  add_executable(${replay})
+  target_link_libraries(${replay} PRIVATE ${objects} glint_fuzz_replay_main)
   glint_sanitizer_support(${replay})
   add_test(NAME fuzz.${target}.replay COMMAND ${replay} ${regressions} ${corpus})
   set_tests_properties(fuzz.${target}.replay PROPERTIES LABELS fuzz-replay ENVIRONMENT "${environment}")
 
   if(GLINT_BUILD_FUZZERS)
     set(fuzzer glint-fuzz-${target})
-    add_executable(${fuzzer} ${arg_SOURCES})
-    target_link_libraries(${fuzzer} PRIVATE ${arg_LIBRARIES})
-    target_include_directories(${fuzzer} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${arg_INCLUDE_DIRECTORIES})
-    target_compile_options(${fuzzer} PRIVATE -fsanitize=fuzzer -Wall -Wextra ${arg_COMPILE_OPTIONS})
+    add_executable(${fuzzer})
+    target_link_libraries(${fuzzer} PRIVATE ${objects})
     target_link_options(${fuzzer} PRIVATE -fsanitize=fuzzer)
-    target_compile_features(${fuzzer} PRIVATE cxx_std_20)
     glint_sanitizer_support(${fuzzer})
     add_dependencies(glint-fuzzers ${fuzzer})
     add_test(NAME fuzz.${target}

@@ -29,4 +29,4 @@ xwd -root -silent -out "$out/window.xwd"
 rm -f "$out/shown"  # the viewer holds frame 40 until this, then draws its last frame and exits
 wait $viewer_pid
 viewer_pid=
-"$check" window "$out/window.xwd" --width $width --height $height --png "$out/window.png"
+"$check" window "$out/window.xwd" $width $height "$out/window.png"

@@ -10,4 +10,4 @@ rm -rf "$out"
 "$water" --validate --width $width --height $height --frames $frames --every 45 --out "$out/boat"
 "$check" frames "$out/boat/frame_0045.png" "$out/boat/frame_0090.png"
 "$water" --validate --width $width --height $height --frames $frames --every $frames --no-boat --out "$out/noboat"
-"$check" wake "$out/boat/frame_0090.png" "$out/noboat/frame_0090.png" --frame $frames --width $width --height $height
+"$check" wake "$out/boat/frame_0090.png" "$out/noboat/frame_0090.png" $frames $width $height
