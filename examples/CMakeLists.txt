@@ -76,7 +76,7 @@ endif()
 # glint-bake: offline baking, one subcommand per file (bake_<name>.cpp), dispatched by glint_bake.cpp.
 # glint-wave: the simulation headless, from an EXR to an EXR.
 if(TARGET glint::io)
-  add_executable(glint-bake glint_bake.cpp bake_mips.cpp bake_lut.cpp)
+  add_executable(glint-bake glint_bake.cpp bake_mips.cpp bake_lut.cpp bake_timestamps.cpp)
   target_link_libraries(glint-bake PRIVATE glint::glint glint::io glint_tool_options)
   add_executable(glint-wave glint_wave.cpp)
   target_link_libraries(glint-wave PRIVATE glint::glint glint::io glint_tool_options)

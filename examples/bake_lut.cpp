@@ -10,60 +10,17 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <string>
 #include <vector>
 
 #include "bake_commands.h"
+#include "bake_timestamps.h"
 
 namespace {
 
 using LutOptions = glint::tools::BakeLutOptions;
 
 [[noreturn]] void fail(const std::string& message, int code = 1) { throw glint::bake::Failure{message, code}; }
-
-// Timestamps around the bake, through the device's own functions (tools never link the loader).
-struct Timestamps {
-  PFN_vkCreateQueryPool create = nullptr;
-  PFN_vkDestroyQueryPool destroy = nullptr;
-  PFN_vkCmdResetQueryPool reset = nullptr;
-  PFN_vkCmdWriteTimestamp2 write = nullptr;
-  PFN_vkGetQueryPoolResults results = nullptr;
-  VkQueryPool pool = VK_NULL_HANDLE;
-  VkDevice device = VK_NULL_HANDLE;
-
-  explicit Timestamps(glint::HeadlessDevice& headless) : device(headless.device()) {
-    if (headless.timestampPeriodNs() <= 0) return;
-    const PFN_vkGetDeviceProcAddr get = headless.getDeviceProcAddr();
-    create = reinterpret_cast<PFN_vkCreateQueryPool>(get(device, "vkCreateQueryPool"));
-    destroy = reinterpret_cast<PFN_vkDestroyQueryPool>(get(device, "vkDestroyQueryPool"));
-    reset = reinterpret_cast<PFN_vkCmdResetQueryPool>(get(device, "vkCmdResetQueryPool"));
-    write = reinterpret_cast<PFN_vkCmdWriteTimestamp2>(get(device, "vkCmdWriteTimestamp2"));
-    results = reinterpret_cast<PFN_vkGetQueryPoolResults>(get(device, "vkGetQueryPoolResults"));
-    if (!create || !destroy || !reset || !write || !results) return;
-    VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-    info.queryType = VK_QUERY_TYPE_TIMESTAMP;
-    info.queryCount = 3;
-    if (create(device, &info, nullptr, &pool) != VK_SUCCESS) pool = VK_NULL_HANDLE;
-  }
-  ~Timestamps() {
-    if (pool != VK_NULL_HANDLE) destroy(device, pool, nullptr);
-  }
-  void reset3(VkCommandBuffer cmd) const {
-    if (pool != VK_NULL_HANDLE) reset(cmd, pool, 0, 3);
-  }
-  void mark(VkCommandBuffer cmd, uint32_t index) const {
-    if (pool != VK_NULL_HANDLE) write(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool, index);
-  }
-  // Milliseconds between marks `from` and `from + 1`, or a negative number without timestamps.
-  double milliseconds(uint32_t from, double periodNs) const {
-    uint64_t ticks[3] = {};
-    if (pool == VK_NULL_HANDLE ||
-        results(device, pool, 0, 3, sizeof ticks, ticks, sizeof(uint64_t), VK_QUERY_RESULT_64_BIT) != VK_SUCCESS)
-      return -1;
-    return double(ticks[from + 1] - ticks[from]) * periodNs * 1e-6;
-  }
-};
 
 }  // namespace
 
@@ -96,27 +53,27 @@ void runLut(const LutOptions& options) {
   std::printf("baking %zu layer(s) of %u x %u, %s layout, %s, on %s\n", exponents.size(), desc.width, desc.height,
               glint::toString(desc.layout), options.format.c_str(), device->deviceName().c_str());
   std::fflush(stdout);
-  std::unique_ptr<Timestamps> timestamps = std::make_unique<Timestamps>(device.value());
+  const glint::bake::Timestamps timestamps(device.value(), 3);
   const auto start = std::chrono::steady_clock::now();
   // Baked twice: the first bake also pays for the driver's shader compilation at first dispatch (lavapipe),
   // the second is the bake alone. Both write the same table.
   glint::Status submitted = device->submit([&](VkCommandBuffer cmd) {
-    timestamps->reset3(cmd);
-    timestamps->mark(cmd, 0);
+    timestamps.reset(cmd);
+    timestamps.mark(cmd, 0);
     baker->record(cmd);
-    timestamps->mark(cmd, 1);
+    timestamps.mark(cmd, 1);
     baker->record(cmd);
-    timestamps->mark(cmd, 2);
+    timestamps.mark(cmd, 2);
   });
   if (!submitted) fail(submitted.message());
   const double wallMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  const double firstMs = timestamps->milliseconds(0, device->timestampPeriodNs());
-  const double againMs = timestamps->milliseconds(1, device->timestampPeriodNs());
-  timestamps.reset();
+  const double firstMs = timestamps.milliseconds(0);
+  const double againMs = timestamps.milliseconds(1);
   if (firstMs >= 0)
     std::printf("GPU bake: %.3f ms (timestamps; the first bake, with shader compilation: %.3f ms)\n", againMs, firstMs);
   else
-    std::printf("GPU bake: two bakes in %.1f ms submit to finish (no timestamps on this queue)\n", wallMs);
+    std::printf("GPU bake: two bakes in %.1f ms submit to finish (no timestamps: %s)\n", wallMs,
+                timestamps.whyUnavailable().c_str());
 
   // Fewer error samples per texel interval on big tables, so the measurement stays within seconds.
   const uint32_t subdivisions = std::max(1u, std::min(8u, 1016u / (options.size - 1)));

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "bake_commands.h"
+#include "bake_timestamps.h"
 
 namespace {
 
@@ -119,45 +120,29 @@ std::vector<reference::MipLevel> readChain(HeadlessDevice& device, const MipChai
 // reference on the same input, medians printed side by side.
 void timeChain(const MipsOptions& options, HeadlessDevice& device, ToksvigMipGenerator& generator,
                const io::NormalMapFile& map, const NormalDecoding& decoding) {
-  if (device.timestampPeriodNs() <= 0) throw Failure{"--time: the device's queue has no timestamps"};
-  auto load = [&](const char* name) {
-    PFN_vkVoidFunction function = device.getDeviceProcAddr()(device.device(), name);
-    if (function == nullptr) throw Failure{std::string("--time: the device has no ") + name};
-    return function;
-  };
-  const auto createQueryPool = reinterpret_cast<PFN_vkCreateQueryPool>(load("vkCreateQueryPool"));
-  const auto destroyQueryPool = reinterpret_cast<PFN_vkDestroyQueryPool>(load("vkDestroyQueryPool"));
-  const auto resetQueryPool = reinterpret_cast<PFN_vkCmdResetQueryPool>(load("vkCmdResetQueryPool"));
-  const auto writeTimestamp = reinterpret_cast<PFN_vkCmdWriteTimestamp2>(load("vkCmdWriteTimestamp2"));
-  const auto getResults = reinterpret_cast<PFN_vkGetQueryPoolResults>(load("vkGetQueryPoolResults"));
-  VkQueryPoolCreateInfo info{VK_STRUCTURE_TYPE_QUERY_POOL_CREATE_INFO};
-  info.queryType = VK_QUERY_TYPE_TIMESTAMP;
-  info.queryCount = 2;
-  VkQueryPool pool = VK_NULL_HANDLE;
-  if (createQueryPool(device.device(), &info, nullptr, &pool) != VK_SUCCESS) throw Failure{"--time: vkCreateQueryPool failed"};
+  const bake::Timestamps timestamps(device, 2);
+  if (!timestamps.available()) throw Failure{"--time: " + timestamps.whyUnavailable()};
 
   std::vector<double> gpuMs, cpuMs;
   for (uint32_t run = 0; run < options.timeRuns; ++run) {
     Status recorded;
     const Status submitted = device.submit([&](VkCommandBuffer cmd) {
-      resetQueryPool(cmd, pool, 0, 2);
-      writeTimestamp(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool, 0);
+      timestamps.reset(cmd);
+      timestamps.mark(cmd, 0);
       ToksvigMipRecordDesc record;  // no texels: the ones uploaded for the bake
       record.outputsAfter = kTransferSource;
       recorded = generator.record(cmd, record);
-      writeTimestamp(cmd, VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT, pool, 1);
+      timestamps.mark(cmd, 1);
     });
     orFail(recorded);
     orFail(submitted);
-    uint64_t stamps[2] = {};
-    getResults(device.device(), pool, 0, 2, sizeof stamps, stamps, sizeof(uint64_t),
-               VK_QUERY_RESULT_64_BIT | VK_QUERY_RESULT_WAIT_BIT);
-    gpuMs.push_back(double(stamps[1] - stamps[0]) * device.timestampPeriodNs() * 1e-6);
+    const double ms = timestamps.milliseconds(0);
+    if (ms < 0) throw Failure{"--time: vkGetQueryPoolResults failed"};
+    gpuMs.push_back(ms);
     const auto start = std::chrono::steady_clock::now();
     orFail(reference::toksvigMipChain(map.pixels(), decoding));
     cpuMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
-  destroyQueryPool(device.device(), pool, nullptr);
   auto median = [](std::vector<double> v) {
     std::sort(v.begin(), v.end());
     return v[v.size() / 2];

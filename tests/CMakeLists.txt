@@ -192,6 +192,12 @@ if(TARGET glint-bake)
   glint_mips_bakes(stucco pmndrs_normals_0001.png --exponent 64 --base-alpha 0.3 --validate)
   glint_mips_bakes(waves_per_level pmndrs_normals_0007.png --path per-level --green directx --no-renormalize
                    --exponent 16 --roughness-map ${GLINT_NORMALS}/pmndrs_normals_0007.png --roughness-channel 2 --validate)
+  # --time: GPU timestamps around two records of the chain (bake_timestamps.cpp), with validation on.
+  add_test(NAME tools.bake_mips.time
+    COMMAND glint-bake mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out ${GLINT_MIPS_OUT}/time.exr --time 2 --validate)
+  set_tests_properties(tools.bake_mips.time PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
+                       PASS_REGULAR_EXPRESSION "median of 2 runs: GPU [0-9]+[.][0-9]+ ms"
+                       FAIL_REGULAR_EXPRESSION "validation (error|warning)")
   add_test(NAME tools.bake_mips.help COMMAND glint-bake mips --help)
   set_tests_properties(tools.bake_mips.help PROPERTIES LABELS tools PASS_REGULAR_EXPRESSION "--roughness-map")
   # glint_mips_refuses(<name> <stderr regex> <arguments after "glint-bake mips">...)
