@@ -73,7 +73,7 @@ void runLut(const LutOptions& options) {
     std::printf("GPU bake: %.3f ms (timestamps; the first bake, with shader compilation: %.3f ms)\n", againMs, firstMs);
   else
     std::printf("GPU bake: two bakes in %.1f ms submit to finish (no timestamps: %s)\n", wallMs,
-                timestamps.whyUnavailable().c_str());
+                timestamps.available() ? "vkGetQueryPoolResults failed" : timestamps.whyUnavailable().c_str());
 
   // Fewer error samples per texel interval on big tables, so the measurement stays within seconds.
   const uint32_t subdivisions = std::max(1u, std::min(8u, 1016u / (options.size - 1)));

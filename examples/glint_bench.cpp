@@ -876,15 +876,15 @@ int main(int argc, char** argv) {
                     row.cellsPerSecond(row.blockedMsPerStep) * 1e-6, row.cellsPerSecond(row.cpuMsPerStep) * 1e-6, row.ratio,
                     row.fullRatio, row.blockedRatio, row.waveMsPerStep, growth, cellRatio, row.waveMsPerStep * 1e6 / (double(row.size) * row.size),
                     double(row.waveBytes) / (double(row.size) * row.size));
-    }
-    std::printf("  (growth: time per step relative to 128^2 / cell count relative to 128^2)\n");
-    std::printf("1280 x 720 pond frame, 128 x 128 seed grid, median of %u frames: simulation %.3f ms + publish %.3f ms "
-                "= %.3f ms of %.2f ms (%.2f%%), each stage with one timestamp's cost (the pond asks for "
-                "substepsPerDispatch = %u)\n",
-                timedFrames, frameSim, framePublish, frameWater, frameTotal, 100.0 * frameShare, pondSubsteps);
-    std::printf("seed configuration (the pond's simulation alone, %u frames a batch, timestamp cost removed): %.3f ms a frame, "
-                "%.2f%% of the pond frame  [target <= 0.5 ms, < 5%%]\n",
-                kSeedBatch, seedMs, 100.0 * seedShare);
+      }
+      std::printf("  (growth: time per step relative to 128^2 / cell count relative to 128^2)\n");
+      std::printf("1280 x 720 pond frame, 128 x 128 seed grid, median of %u frames: simulation %.3f ms + publish %.3f ms "
+                  "= %.3f ms of %.2f ms (%.2f%%), each stage with one timestamp's cost (the pond asks for "
+                  "substepsPerDispatch = %u)\n",
+                  timedFrames, frameSim, framePublish, frameWater, frameTotal, 100.0 * frameShare, pondSubsteps);
+      std::printf("seed configuration (the pond's simulation alone, %u frames a batch, timestamp cost removed): %.3f ms a frame, "
+                  "%.2f%% of the pond frame  [target <= 0.5 ms, < 5%%]\n",
+                  kSeedBatch, seedMs, 100.0 * seedShare);
     }
     if (!waveOnly) {
       std::printf("ToksvigMipGenerator 2048 x 2048 RGBA8, %u levels: GPU %.2f ms, CPU reference %.1f ms  [target <= 20 ms]; "
@@ -916,15 +916,15 @@ int main(int argc, char** argv) {
                        row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio,
                        row.waveMsPerStep, (unsigned long long)row.waveBytes,
                        double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
-      }
-      std::fprintf(file, "  ],\n");
-      std::fprintf(file,
-                   "  \"frame\": {\"grid\": 128, \"width\": 1280, \"height\": 720, \"frames\": %u, \"simulation_ms\": %.6g, "
-                   "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g, "
-                   "\"seed_batch\": %u, \"seed_ms_per_frame\": %.6g, \"seed_share\": %.6g, "
-                   "\"pond_substeps_per_dispatch\": %u},\n",
-                   timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare, kSeedBatch, seedMs,
-                   seedShare, pondSubsteps);
+        }
+        std::fprintf(file, "  ],\n");
+        std::fprintf(file,
+                     "  \"frame\": {\"grid\": 128, \"width\": 1280, \"height\": 720, \"frames\": %u, \"simulation_ms\": %.6g, "
+                     "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g, "
+                     "\"seed_batch\": %u, \"seed_ms_per_frame\": %.6g, \"seed_share\": %.6g, "
+                     "\"pond_substeps_per_dispatch\": %u},\n",
+                     timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare, kSeedBatch, seedMs,
+                     seedShare, pondSubsteps);
       }
       if (!waveOnly) {
         std::fprintf(file,
@@ -937,10 +937,10 @@ int main(int argc, char** argv) {
           std::fprintf(file, "    {\"path\": %s, \"block_side\": %u, \"gpu_ms\": %.6g, \"pipeline_ms\": %.6g}%s\n",
                        v.path == glint::MipPath::singlePass ? "\"singlePass\"" : "\"perLevel\"", v.blockSide, v.gpuMs,
                        v.pipelineMs, i + 1 < toksvigVariants.size() ? "," : "");
-      }
-      std::fprintf(file, "  ],\n");
-      std::fprintf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
-                   lutGpuMs, lutCpuMs);
+        }
+        std::fprintf(file, "  ],\n");
+        std::fprintf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
+                     lutGpuMs, lutCpuMs);
       }
       closeJsonWithStartup(file);
     }

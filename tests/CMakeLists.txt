@@ -194,12 +194,15 @@ if(TARGET glint-bake)
                    --exponent 16 --roughness-map ${GLINT_NORMALS}/pmndrs_normals_0007.png --roughness-channel 2 --validate)
   # --time: GPU timestamps around two records of the chain (bake_timestamps.cpp), with validation on.
   add_test(NAME tools.bake_mips.time
-    COMMAND glint-bake mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out ${GLINT_MIPS_OUT}/time.exr --time 2 --validate)
+    COMMAND ${CMAKE_COMMAND} "-DEXPECT=median of 2 runs: GPU [0-9]+[.][0-9]+ ms" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_output.cmake
+            -- $<TARGET_FILE:glint-bake> mips ${GLINT_NORMALS}/pmndrs_normals_0001.png --out ${GLINT_MIPS_OUT}/time.exr
+               --time 2 --validate)
   set_tests_properties(tools.bake_mips.time PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
-                       PASS_REGULAR_EXPRESSION "median of 2 runs: GPU [0-9]+[.][0-9]+ ms"
                        FAIL_REGULAR_EXPRESSION "validation (error|warning)")
-  add_test(NAME tools.bake_mips.help COMMAND glint-bake mips --help)
-  set_tests_properties(tools.bake_mips.help PROPERTIES LABELS tools PASS_REGULAR_EXPRESSION "--roughness-map")
+  add_test(NAME tools.bake_mips.help
+    COMMAND ${CMAKE_COMMAND} -DEXPECT=--roughness-map -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_output.cmake
+            -- $<TARGET_FILE:glint-bake> mips --help)
+  set_tests_properties(tools.bake_mips.help PROPERTIES LABELS tools)
   # glint_mips_refuses(<name> <stderr regex> <arguments after "glint-bake mips">...)
   function(glint_mips_refuses name expect)
     add_test(NAME tools.bake_mips.refuses_${name}
@@ -308,8 +311,10 @@ add_subdirectory(fuzz)
 
 # The tools run as a user runs them (and so under the sanitizers in the sanitizer build).
 if(TARGET glint-info)
-  add_test(NAME tool.glint-info COMMAND glint-info --validate)
-  set_tests_properties(tool.glint-info PROPERTIES LABELS tools PASS_REGULAR_EXPRESSION "glint needs: Vulkan 1\\.3"
+  add_test(NAME tool.glint-info
+    COMMAND ${CMAKE_COMMAND} "-DEXPECT=glint needs: Vulkan 1[.]3" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_output.cmake
+            -- $<TARGET_FILE:glint-info> --validate)
+  set_tests_properties(tool.glint-info PROPERTIES LABELS tools
                        FAIL_REGULAR_EXPRESSION "validation (error|warning)"
                        ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
   add_test(NAME tool.glint-info.bad-argument COMMAND glint-info --no-such-option)

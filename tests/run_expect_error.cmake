@@ -1,15 +1,6 @@
 # Runs a tool that must refuse its input: a non-zero exit, exactly one line on stderr, matching EXPECT.
 # cmake -DEXPECT=<regex> -P run_expect_error.cmake -- <tool> <arguments>...
-set(command)
-set(collecting OFF)
-math(EXPR last "${CMAKE_ARGC} - 1")
-foreach(i RANGE ${last})
-  if(collecting)
-    list(APPEND command "${CMAKE_ARGV${i}}")
-  elseif(CMAKE_ARGV${i} STREQUAL "--")
-    set(collecting ON)
-  endif()
-endforeach()
+include(${CMAKE_CURRENT_LIST_DIR}/command_after_dashes.cmake)
 execute_process(COMMAND ${command} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(rc EQUAL 0)
   message(FATAL_ERROR "expected a failure, got exit code 0; stdout: ${out}")

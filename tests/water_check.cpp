@@ -186,7 +186,9 @@ int main(int argc, char** argv) {
     if (isWake) {
       const uint32_t frame = count(argv[4], "FRAME"), width = count(argv[5], "WIDTH"), height = count(argv[6], "HEIGHT");
       const Rgb withBoat = load(a), without = load(b);
-      if (withBoat.width != width || without.width != width) return fail("the images are not --width wide");
+      for (const Rgb* image : {&withBoat, &without})
+        if (image->width != width || image->height != height)
+          return fail("the images are not WIDTH x HEIGHT (" + std::to_string(width) + " x " + std::to_string(height) + ")");
       // Points along the path the boat took during the last 2.5 s, excluding where it is now.
       const float now = float(frame) / 60.0f;
       std::vector<glm::vec2> path;
