@@ -64,7 +64,7 @@ struct ContextDesc {
   uint32_t apiVersion = 0;
   // The create info the device was made with, so glint can check what was enabled. Only read during
   // Context::create (pEnabledFeatures, and VkPhysicalDeviceFeatures2 / Vulkan13Features /
-  // Synchronization2Features in its pNext chain).
+  // Synchronization2Features / Maintenance4Features in its pNext chain).
   const VkDeviceCreateInfo* deviceCreateInfo = nullptr;
   // Required. Every function glint uses is loaded through it (and through getDeviceProcAddr if given,
   // which skips the loader's trampolines).

@@ -28,8 +28,9 @@
 // R32F, linear filtering of VK_FORMAT_R32_SFLOAT, which Vulkan does not guarantee (create fails with
 // unsupportedFormat where it is missing; R16F filtering is guaranteed).
 //
-// record() clobbers: the compute pipeline, descriptor set 0 at the compute bind point and the compute push
-// constants (bytes 0..15). It discards the table's contents, rewrites every layer and leaves the table in
+// record() leaves to the engine to rebind: the compute pipeline, the compute push constants (it writes
+// bytes 0..15) and every compute descriptor set (glint binds its set 0 with its own pipeline layout, which
+// disturbs the sets bound with an incompatible one). It discards the table's contents, rewrites every layer and leaves the table in
 // SpecularLutDesc::finalState. It may be recorded again (nothing changes, but it is correct): its first
 // barrier waits for finalState's stages, so between two records the engine must use the table only as
 // finalState says.

@@ -27,8 +27,9 @@
 // Input: the normal map (and a roughness map) either as the engine's VkImage, given at create time and
 // read by each record() (it is sampled, never written), or as host texels given to record().
 //
-// What record() clobbers: the compute pipeline binding, the compute descriptor set 0 binding and the
-// push constants of the command buffer. It records outside a render pass; it never submits or waits.
+// What record() leaves to the engine to rebind: the compute pipeline, the push constants and every
+// compute descriptor set (glint binds its set 0 with its own pipeline layout, which disturbs the sets
+// bound with an incompatible one). It records outside a render pass; it never submits or waits.
 // Records must execute in the order they were recorded (the generator tracks its images' states
 // between records). Thread safety: externally synchronized, like every glint object.
 #pragma once

@@ -16,7 +16,11 @@
 // Every record() (and recordSteps()) is one frame: it uses per-frame slot (frame index % F), so the
 // engine must have waited for the command buffer of the record F calls earlier before calling it
 // again, as it does for its own per-frame resources. All command buffers run on one queue (or the
-// engine orders them with semaphores).
+// engine orders them with semaphores). Each command buffer a record() went into must be submitted, once
+// and in record order: the WaveSim advances its own state (the slot, the step accumulator, the first
+// record's clears, the images' states) when it records, not when the GPU runs the work. A frame the
+// engine abandons after recording (a swapchain out of date) is still submitted, or the WaveSim is made
+// again.
 //
 // What record() does, in order, all in the engine's command buffer and outside a render pass:
 //   1. the first time: clears the height images (two, four with blocking), the cell-factor image, the
@@ -36,7 +40,9 @@
 //      blocking the last step dispatch does it (the surface is in GENERAL during the step dispatches);
 //   6. copies the non-finite counter into this frame's slot of a host-visible ring.
 // The seed's frame (two steps, a moving body, drops) is one dispatch with blocking (2..8), four without.
-// It clobbers the compute pipeline binding, compute descriptor set 0 and the compute push constants.
+// It leaves the compute bind point to the engine to rebind: the pipeline, the push constants and every
+// descriptor set (glint binds its set 0 with its own pipeline layout, which disturbs the sets bound with
+// an incompatible one). Graphics state is untouched.
 //
 // Published encoding, chosen so that one bilinear fetch in the vertex stage gives everything:
 //   r = h, g = dh/dx, b = dh/dy (height units per CELL, central differences), a = h - h_prev.

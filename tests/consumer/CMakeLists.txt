@@ -11,6 +11,19 @@ endif()
 
 add_executable(consumer main.cpp)
 target_link_libraries(consumer PRIVATE glint::glint)
+
+# The engine's own shaders include glint's GLSL from ${glint_GLSL_INCLUDE_DIR}, which both ways of adding
+# glint set: the consumer builds a vertex shader that samples the water surface as the README shows.
+if(NOT EXISTS "${glint_GLSL_INCLUDE_DIR}/glint/water_surface.glsl")
+  message(FATAL_ERROR "glint_GLSL_INCLUDE_DIR ('${glint_GLSL_INCLUDE_DIR}') holds no glint/water_surface.glsl")
+endif()
+find_program(CONSUMER_GLSLANG glslangValidator REQUIRED)
+add_custom_command(OUTPUT water.vert.spv
+  COMMAND ${CONSUMER_GLSLANG} --quiet -V --target-env vulkan1.3 -I${glint_GLSL_INCLUDE_DIR}
+          -o water.vert.spv ${CMAKE_CURRENT_SOURCE_DIR}/water.vert
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/water.vert VERBATIM)
+add_custom_target(consumer_shaders DEPENDS water.vert.spv)
+add_dependencies(consumer consumer_shaders)
 # In glint's sanitizer build: keep the validation layer loaded to exit, as glint's own executables do there
 # (tests/sanitizers/keep_libraries_loaded.cpp), so that LeakSanitizer can name its module.
 if(GLINT_CONSUMER_SANITIZER_SOURCES)
