@@ -46,4 +46,5 @@ void main() {
   vec2 back = toksvigLutWarpedCosineAndLength(ab, c.s);
   results[o + 13] = back.x;
   results[o + 14] = back.y;
+  results[o + 15] = toksvigLengthFromMip(vec4(c.na, 0.1 * c.alpha));
 }

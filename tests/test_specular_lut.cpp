@@ -464,6 +464,8 @@ TEST_CASE("the GLSL Toksvig and LUT functions match the C++ reference", "[specul
         {"toksvigLutWarpedCoordinates.b", ab.b, coordinateSlack},
         {"toksvigLutWarpedCosineAndLength.cosine", back.cosine, coordinateSlack},
         {"toksvigLutWarpedCosineAndLength.length", back.length, coordinateSlack},
+        // A = 0.1 alpha: 0.005, 0.03 or 0.09, shorter or longer than the case's |Na| as the lengths run.
+        {"toksvigLengthFromMip", toksvig::lengthFromMip(fc.na[0], fc.na[1], fc.na[2], 0.1f * fc.alpha), 0},
     };
     static_assert(std::size(expected) == gpu::kToksvigFunctionsOutputs);
     for (uint32_t k = 0; k < gpu::kToksvigFunctionsOutputs; ++k) {

@@ -116,7 +116,7 @@ void main() {
       spec = pow(max(dot(normalize(na), h), 0.0), s);
     } else {
       // Filtering blends the texels' shortening (alpha) and the spread between them (length of rgb).
-      float r = min(1.0 - texel.a, length(texel.rgb));
+      float r = toksvigLengthFromMip(texel);
       float nDotH = dot(na, h) * r / max(length(na), 1e-8);
       spec = panel == 1 ? toksvigSpecularLutWarped(lut, pc.lutLayer, nDotH, r * r, s) : toksvigSpecular(nDotH, r, s);
     }

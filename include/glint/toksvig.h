@@ -28,6 +28,13 @@ namespace glint::toksvig {
 
 inline float clampLength(float r) { return std::clamp(r, 0.0f, 1.0f); }
 
+// r = |Na| of a texel fetched from ToksvigMipGenerator::normalMips(), (x, y, z, a) with a = 1 - |Na|:
+// 1 - a carries the shortening within each texel at full precision, and the length of (x, y, z) the
+// spread between the texels a bilinear or trilinear fetch blends (it averages a); the shorter wins.
+inline float lengthFromMip(float x, float y, float z, float a) {
+  return std::min(1.0f - a, std::sqrt(x * x + y * y + z * z));
+}
+
 // sigma2 = (1 - r) / r; +infinity at r = 0.
 inline float variance(float r) {
   r = clampLength(r);

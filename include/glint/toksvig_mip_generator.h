@@ -14,9 +14,10 @@
 //   of ft at high exponents (ft = 1 / (1 + s (1 - r) / r): at s = 1024 the first step below 1 takes ft
 //   from 1 to 0.67). The 6e-8 floor moves ft by at most about s * 6e-8: 6e-5 at
 //   s = 1024, 4e-3 at the largest exponent fp16 holds (65504). In a
-//   shader: r = 1.0 - texel.a (then toksvigSpecular(dot(texel.rgb, h), r, s) of glint/toksvig.glsl).
-//   Filtering across texels (bilinear, trilinear) averages A, i.e. the shortening within each texel; the
-//   spread between the texels blended is in length(texel.rgb), so min(1 - A, length(rgb)) keeps both.
+//   shader: r = toksvigLengthFromMip(texel), then toksvigSpecular(dot(texel.rgb, h), r, s), both of
+//   glint/toksvig.glsl. r is 1 - A on a single texel; filtering across texels (bilinear, trilinear)
+//   averages A, i.e. the shortening within each texel, while the spread between the texels blended is in
+//   length(texel.rgb), so the function takes min(1 - A, length(rgb)) and keeps both (toksvig::lengthFromMip).
 // - toksvigFactorMips() when desc.exponent > 0, R16G16_SFLOAT: (ft, ft * s) for that Blinn-Phong exponent.
 // - ggxAlphaMips() when desc.roughness != none, R16_SFLOAT: GGX alpha' with alpha'^2 = alpha^2 + 2 sigma2,
 //   clamped to 1 (alpha = perceptual roughness squared, glint/toksvig.h). With a roughness map, alpha^2

@@ -36,7 +36,7 @@ void main() {
   if (u.caustics.w > 0.5) {
     vec4 texel = texture(normalMips, surfaceUv);                // trilinear over the chain
     vec3 na = vec3(texel.r, texel.b, texel.g);                  // tangent space back to world (y up)
-    float r = min(1.0 - texel.a, length(texel.rgb));            // shortening within and between texels
+    float r = toksvigLengthFromMip(texel);                      // shortening within and between texels
     lobe = toksvigSpecular(dot(na, h), r, s);
   } else {
     lobe = pow(max(dot(n, h), 0.0), s);

@@ -16,6 +16,10 @@ float toksvigFactor(float r, float s) {
   return r / (r + s * (1.0 - r));
 }
 
+// r = |Na| of a (filtered) normalMips() texel (Na.xyz, 1 - |Na|): 1 - a holds the shortening within each
+// texel to fp16's precision, length(rgb) the spread between the texels the fetch blended.
+float toksvigLengthFromMip(vec4 texel) { return min(1.0 - texel.a, length(texel.rgb)); }
+
 // The same highlight from the cosine t = Na.H / r, already divided (clamped to [0, 1]).
 float toksvigSpecularFromCosine(float cosine, float r, float s) {
   r = clamp(r, 0.0, 1.0);
@@ -24,13 +28,14 @@ float toksvigSpecularFromCosine(float cosine, float r, float s) {
   return ft * pow(clamp(cosine, 0.0, 1.0), ft * s);
 }
 
-// The analytic path: one pow, one division. na is the filtered (unnormalized) normal, h the half vector.
+// The analytic path: one pow, one division (r: toksvigLengthFromMip of the texel Na came from).
 float toksvigSpecular(float nDotH, float r, float s) {
   r = clamp(r, 0.0, 1.0);
   if (r <= 0.0) return 0.0;
   return toksvigSpecularFromCosine(max(nDotH, 0.0) / r, r, s);
 }
 
+// From the vectors, with r = length(na): na is the filtered (unnormalized) normal, h the half vector.
 float toksvigSpecular(vec3 na, vec3 h, float s) { return toksvigSpecular(dot(na, h), length(na), s); }
 
 float toksvigExponentFromAlpha(float alpha) { return 2.0 / max(alpha * alpha, 1e-8) - 2.0; }
