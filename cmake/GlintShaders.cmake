@@ -31,7 +31,7 @@ function(glint_embed_shaders)
     set(spv ${out_dir}/${symbol}.spv)
     set(header ${out_dir}/${symbol}.spv.h)
     add_custom_command(
-      OUTPUT ${header}
+      OUTPUT ${spv} ${header}
       COMMAND Vulkan::glslangValidator --quiet -V --target-env vulkan1.3 ${include_flags}
               --depfile ${spv}.d -o ${spv} ${src_abs}
       COMMAND ${CMAKE_COMMAND} -DSPIRV_OPT=${GLINT_SPIRV_OPT} -DSPIRV_VAL=${GLINT_SPIRV_VAL} -DINPUT=${spv}
