@@ -53,24 +53,29 @@ target_include_directories(pond PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(pond PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE)
 target_compile_options(pond PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
 
-add_executable(glint-water glint_water.cpp)
-target_link_libraries(glint-water PRIVATE pond glint::io glint_tool_options)
+# The demos (GLINT_BUILD_DEMOS): glint-water, glint-water-viewer and glint-bench. The sanitize preset
+# leaves them out; the pond library stays, since glint-toksvig-compare makes its objects with it.
+if(GLINT_BUILD_DEMOS AND TARGET glint::io)
+  add_executable(glint-water glint_water.cpp)
+  target_link_libraries(glint-water PRIVATE pond glint::io glint_tool_options)
+endif()
 
 # The viewer needs a window (GLFW) and Dear ImGui, whose GLFW and Vulkan backends Debian ships as
 # sources beside the library.
-find_package(glfw3 3.3 QUIET)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(ImGui QUIET IMPORTED_TARGET imgui)
-set(GLINT_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH "Dear ImGui backend sources")
-if(glfw3_FOUND AND ImGui_FOUND AND EXISTS ${GLINT_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
-  add_library(pond_imgui STATIC ${GLINT_IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${GLINT_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
-  target_link_libraries(pond_imgui PUBLIC PkgConfig::ImGui glfw Vulkan::Vulkan)
-  target_include_directories(pond_imgui PUBLIC /usr/include/imgui /usr/include/imgui/backends)
-  add_executable(glint-water-viewer glint_water_viewer.cpp)
-  target_link_libraries(glint-water-viewer PRIVATE pond pond_imgui glint_tool_options)
-  set(GLINT_HAVE_VIEWER ON PARENT_SCOPE)
-else()
-  message(STATUS "glint-water-viewer not built: needs GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)")
+if(GLINT_BUILD_DEMOS)
+  find_package(glfw3 3.3 QUIET)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(ImGui QUIET IMPORTED_TARGET imgui)
+  set(GLINT_IMGUI_BACKENDS /usr/share/doc/libimgui-dev/examples/backends CACHE PATH "Dear ImGui backend sources")
+  if(glfw3_FOUND AND ImGui_FOUND AND EXISTS ${GLINT_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+    add_library(pond_imgui STATIC ${GLINT_IMGUI_BACKENDS}/imgui_impl_glfw.cpp ${GLINT_IMGUI_BACKENDS}/imgui_impl_vulkan.cpp)
+    target_link_libraries(pond_imgui PUBLIC PkgConfig::ImGui glfw Vulkan::Vulkan)
+    target_include_directories(pond_imgui PUBLIC /usr/include/imgui /usr/include/imgui/backends)
+    add_executable(glint-water-viewer glint_water_viewer.cpp)
+    target_link_libraries(glint-water-viewer PRIVATE pond pond_imgui glint_tool_options)
+  else()
+    message(STATUS "glint-water-viewer not built: needs GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)")
+  endif()
 endif()
 
 # glint-bake: offline baking, one subcommand per file (bake_<name>.cpp), dispatched by glint_bake.cpp.
@@ -97,10 +102,12 @@ if(TARGET glint::io)
 endif()
 # glint-bench: timings of every part beside a bare stencil shader and the CPU references (README
 # "Performance"). It times a full pond frame, so it links the pond library.
-glint_embed_shaders(
-  TARGET bench_shaders
-  NAMESPACE glint::spirv
-  SOURCES bench/bench_bare_step.comp
-)
-add_executable(glint-bench glint_bench.cpp)
-target_link_libraries(glint-bench PRIVATE pond bench_shaders glint::glint glint_tool_options)
+if(GLINT_BUILD_DEMOS)
+  glint_embed_shaders(
+    TARGET bench_shaders
+    NAMESPACE glint::spirv
+    SOURCES bench/bench_bare_step.comp
+  )
+  add_executable(glint-bench glint_bench.cpp)
+  target_link_libraries(glint-bench PRIVATE pond bench_shaders glint::glint glint_tool_options)
+endif()

@@ -6,9 +6,25 @@ set(GLINT_TEST_ENVIRONMENT LP_NUM_THREADS=2)
 
 find_path(GLINT_VOLK_SOURCE_DIR volk.c PATHS /usr/include REQUIRED)
 
+# The Catch2 runner (main.cpp), compiled once for both test binaries. Catch2 2.13 is header-only and
+# the runner compiles all of it: about a minute at -O2 here, under half that at -O0. The tests
+# themselves keep the build type's flags. In the sanitizer build the runner is also left uninstrumented:
+# that is Catch2's code, and the sanitizers' and libFuzzer's instrumentation of it took its compile
+# from 19 s to 46 s. The allocator and the leak check are the whole process's all the same. Both
+# binaries use Catch2 without exceptions (CATCH_CONFIG_DISABLE_EXCEPTIONS), as the core is built, so
+# that one runner serves both. It keeps RTTI, which Catch2 never uses: glint-io-tests (RTTI on) needs
+# the typeinfo of Catch2's interfaces, and glint-tests (RTTI off) ignores it.
+add_library(glint_test_runner OBJECT main.cpp)
+target_link_libraries(glint_test_runner PUBLIC Catch2::Catch2)
+target_compile_definitions(glint_test_runner PUBLIC CATCH_CONFIG_DISABLE_EXCEPTIONS)
+set(GLINT_TEST_RUNNER_OPTIONS -O0 -fno-exceptions)
+if(GLINT_SANITIZE)
+  list(APPEND GLINT_TEST_RUNNER_OPTIONS -fno-sanitize=all)
+endif()
+target_compile_options(glint_test_runner PRIVATE ${GLINT_TEST_RUNNER_OPTIONS})
+
 # The core tests, built as engines build the core: no exceptions, no RTTI, VK_NO_PROTOTYPES.
 add_executable(glint-tests
-  main.cpp
   gpu.cpp
   self_test_kernel.cpp
   test_context.cpp
@@ -30,30 +46,18 @@ add_executable(glint-tests
   test_threads.cpp
   test_wave_soak.cpp
 )
-target_link_libraries(glint-tests PRIVATE glint::glint glint_shaders Catch2::Catch2 ${CMAKE_DL_LIBS})
-# Catch2 2.13 is header-only, and the runner compiles all of it: about a minute at -O2 here, under half
-# that at -O0. Both test binaries share main.cpp; the tests themselves keep the build type's flags. In
-# the sanitizer build the runner is also left uninstrumented: that is Catch2's code, and the sanitizers'
-# and libFuzzer's instrumentation of it took its compile from 19 s to 46 s. The allocator and the leak
-# check are the whole process's all the same.
-set(GLINT_TEST_RUNNER_OPTIONS -O0)
-if(GLINT_SANITIZE)
-  list(APPEND GLINT_TEST_RUNNER_OPTIONS -fno-sanitize=all)
-endif()
-set_source_files_properties(main.cpp PROPERTIES COMPILE_OPTIONS "${GLINT_TEST_RUNNER_OPTIONS}"
-                                                SKIP_PRECOMPILE_HEADERS ON)
+target_link_libraries(glint-tests PRIVATE glint_test_runner glint::glint glint_shaders ${CMAKE_DL_LIBS})
 # Every test file parses the whole of catch.hpp, about 2.6 s a file here: each test binary parses it once.
 target_precompile_headers(glint-tests PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:<catch2/catch.hpp$<ANGLE-R>>")
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
-target_compile_definitions(glint-tests PRIVATE VK_NO_PROTOTYPES CATCH_CONFIG_DISABLE_EXCEPTIONS
-                                               GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
+target_compile_definitions(glint-tests PRIVATE VK_NO_PROTOTYPES GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
 target_compile_options(glint-tests PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -Wall -Wextra -Wno-missing-field-initializers>)
 catch_discover_tests(glint-tests PROPERTIES ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" LABELS core)
 
 if(TARGET glint::io)
-  # glint::io and the tools parse files and arguments with libraries that use exceptions.
+  # glint::io and the tools parse files and arguments with libraries that use exceptions (Catch2 itself
+  # runs without them here too: the shared runner).
   add_executable(glint-io-tests
-    main.cpp
     gpu.cpp
     test_io.cpp
     test_wave_tool.cpp
@@ -62,7 +66,7 @@ if(TARGET glint::io)
   # Normal-map files and the Toksvig chain on the real maps; the tests write odd files with OpenImageIO.
   target_sources(glint-io-tests PRIVATE test_normal_map_files.cpp test_toksvig_real_maps.cpp toksvig_test_support.cpp)
   target_link_libraries(glint-io-tests PRIVATE PkgConfig::OpenImageIO)
-  target_link_libraries(glint-io-tests PRIVATE glint::glint glint::io Catch2::Catch2)
+  target_link_libraries(glint-io-tests PRIVATE glint_test_runner glint::glint glint::io)
   target_precompile_headers(glint-io-tests PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:<catch2/catch.hpp$<ANGLE-R>>")
   target_include_directories(glint-io-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
   target_compile_definitions(glint-io-tests PRIVATE GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data"
