@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Starts its own X server (Xvfb), runs glint-water-viewer in a real window with validation on, takes a
 # screenshot of the screen with xwd while the viewer shows its frame, and checks that it shows water.
+# A 64 x 64 simulation grid, as in water_frames_test.sh: the run took 17 s here against 26 s at the
+# viewer's default 128.
 # usage: viewer_test.sh GLINT_WATER_VIEWER WATER_CHECK OUTPUT_DIR
 set -euo pipefail
 viewer=$1 check=$2 out=$3
@@ -17,7 +19,7 @@ for _ in $(seq 100); do [[ -s $out/display ]] && break; sleep 0.1; done
 [[ -s $out/display ]] || { echo "viewer_test: Xvfb did not start"; cat "$out/xvfb.log"; exit 1; }
 export DISPLAY=:$(cat "$out/display")
 
-"$viewer" --validate --width $width --height $height --frames 41 --screenshot-frame 40 --marker "$out/shown" &
+"$viewer" --validate --width $width --height $height --grid 64 --frames 41 --screenshot-frame 40 --marker "$out/shown" &
 viewer_pid=$!
 for _ in $(seq 1200); do
   [[ -e $out/shown ]] && break
