@@ -12,7 +12,9 @@ option(GLINT_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang, wi
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+# A build type of our own only as the top-level project: under add_subdirectory the engine's choice,
+# even none, is glint's too.
+if(GLINT_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 

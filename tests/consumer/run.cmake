@@ -2,8 +2,10 @@
 #       [-DSANITIZER_SOURCES=] [-DSPIRV_CACHE_DIR=] -DGENERATOR= -P run.cmake
 # Configures, builds and runs the consumer project; fails on the first step that fails. SANITIZER_SOURCES:
 # what the sanitizer build links into every executable (tests/sanitizers/sanitizers.cmake), empty otherwise.
+# The consumer builds Debug: glint's assertions on (the suite's own build is RelWithDebInfo), and about a
+# quarter less compile time than Release for the add_subdirectory build of the library.
 file(REMOVE_RECURSE ${BINARY_DIR})
-set(args -S ${SOURCE_DIR} -B ${BINARY_DIR} -G ${GENERATOR} -DGLINT_CONSUMER_MODE=${MODE} -DCMAKE_BUILD_TYPE=Release
+set(args -S ${SOURCE_DIR} -B ${BINARY_DIR} -G ${GENERATOR} -DGLINT_CONSUMER_MODE=${MODE} -DCMAKE_BUILD_TYPE=Debug
          "-DGLINT_CONSUMER_SANITIZER_SOURCES=${SANITIZER_SOURCES}")
 if(MODE STREQUAL "find_package")
   list(APPEND args -DCMAKE_PREFIX_PATH=${PREFIX})
