@@ -616,9 +616,11 @@ int main(int argc, char** argv) {
       const double cells = double(size) * size;
       // About 2^25 cell steps a run, but at least 32 steps: with blocking the last dispatch of a run also
       // publishes the surface (the one-step columns publish outside their interval), and at 2048^2 the
-      // 8 steps a run of 2^25 would be a single dispatch carrying a whole publish.
+      // 8 steps a run of 2^25 would be a single dispatch carrying a whole publish. --quick takes an
+      // eighth, but never fewer than one full blocked dispatch: a blocked dispatch costs the same for
+      // any step count up to its limit, so 4 steps at 8 a dispatch showed blocking at half its rate.
       const uint32_t steps = std::clamp<uint32_t>(uint32_t((1u << 25) / cells), 32, 400);
-      row.gpuSteps = std::max<uint32_t>(2, steps / stepDivisor);
+      row.gpuSteps = std::max({2u, blockedSubsteps, steps / stepDivisor});
       row.cpuSteps = std::max<uint32_t>(1, row.gpuSteps / 8);
       std::printf("WaveSim %u x %u: %u steps per run ...\n", size, size, row.gpuSteps);
       std::fflush(stdout);
