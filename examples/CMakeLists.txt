@@ -55,14 +55,14 @@ target_compile_options(pond PRIVATE -Wall -Wextra -Wno-missing-field-initializer
 
 # The demos (GLINT_BUILD_DEMOS): glint-water, glint-water-viewer and glint-bench. The sanitize preset
 # leaves them out; the pond library stays, since glint-toksvig-compare makes its objects with it.
-if(GLINT_BUILD_DEMOS AND TARGET glint::io)
-  add_executable(glint-water glint_water.cpp)
-  target_link_libraries(glint-water PRIVATE pond glint::io glint_tool_options)
-endif()
-
-# The viewer needs a window (GLFW) and Dear ImGui, whose GLFW and Vulkan backends Debian ships as
-# sources beside the library.
 if(GLINT_BUILD_DEMOS)
+  if(TARGET glint::io)
+    add_executable(glint-water glint_water.cpp)
+    target_link_libraries(glint-water PRIVATE pond glint::io glint_tool_options)
+  endif()
+
+  # The viewer needs a window (GLFW) and Dear ImGui, whose GLFW and Vulkan backends Debian ships as
+  # sources beside the library.
   find_package(glfw3 3.3 QUIET)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(ImGui QUIET IMPORTED_TARGET imgui)
@@ -76,6 +76,16 @@ if(GLINT_BUILD_DEMOS)
   else()
     message(STATUS "glint-water-viewer not built: needs GLFW and Dear ImGui (Debian: libglfw3-dev, libimgui-dev)")
   endif()
+
+  # glint-bench: timings of every part beside a bare stencil shader and the CPU references (README
+  # "Performance"). It times a full pond frame, so it links the pond library.
+  glint_embed_shaders(
+    TARGET bench_shaders
+    NAMESPACE glint::spirv
+    SOURCES bench/bench_bare_step.comp
+  )
+  add_executable(glint-bench glint_bench.cpp)
+  target_link_libraries(glint-bench PRIVATE pond bench_shaders glint::glint glint_tool_options)
 endif()
 
 # glint-bake: offline baking, one subcommand per file (bake_<name>.cpp), dispatched by glint_bake.cpp.
@@ -99,15 +109,4 @@ if(TARGET glint::io)
   # pond: its GpuObjects and image barrier, the example side's one way of making Vulkan objects.
   target_link_libraries(glint-toksvig-compare PRIVATE glint::glint glint::io glint_tool_options pond
                         toksvig_compare_shaders)
-endif()
-# glint-bench: timings of every part beside a bare stencil shader and the CPU references (README
-# "Performance"). It times a full pond frame, so it links the pond library.
-if(GLINT_BUILD_DEMOS)
-  glint_embed_shaders(
-    TARGET bench_shaders
-    NAMESPACE glint::spirv
-    SOURCES bench/bench_bare_step.comp
-  )
-  add_executable(glint-bench glint_bench.cpp)
-  target_link_libraries(glint-bench PRIVATE pond bench_shaders glint::glint glint_tool_options)
 endif()
