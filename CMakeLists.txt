@@ -49,7 +49,7 @@ add_subdirectory(shaders)
 add_subdirectory(lib)
 # The GLSL includes for an engine's own shaders (#include "glint/water_surface.glsl"): the variable
 # find_package(glint) sets to the installed copy, here for a project that adds glint with add_subdirectory.
-if(NOT PROJECT_IS_TOP_LEVEL)
+if(NOT GLINT_TOP_LEVEL)
   set(glint_GLSL_INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/shaders/include PARENT_SCOPE)
 endif()
 
