@@ -1,6 +1,6 @@
 # Runs glint-bench --quick --validate and checks that it exits 0 (so the validation layer reported
-# nothing) and writes valid JSON with every key README "Performance" promises. No timing is asserted:
-# speed is for the benchmark to report, not for tests.
+# nothing) and writes valid JSON with every key that examples/bench/README.md ("JSON output") lists.
+# No timing is asserted: speed is for the benchmark to report, not for tests.
 # cmake -DBENCH=<glint-bench> -DOUT=<json file> [-DMODE=startup_cold] -P bench_smoke.cmake
 # MODE=startup_cold: --only startup --cold-shader-cache --startup-threads 2 instead, which writes the head
 # and start-up only, with the objects created on two threads at once.
