@@ -6,7 +6,7 @@ option(GLINT_BUILD_TESTS "Build glint's tests" ${GLINT_TOP_LEVEL})
 option(GLINT_BUILD_EXAMPLES "Build glint's examples and command-line tools" ${GLINT_TOP_LEVEL})
 option(GLINT_INSTALL "Generate glint's install rules" ${GLINT_TOP_LEVEL})
 option(GLINT_BUILD_DEMOS "With GLINT_BUILD_EXAMPLES: the water demo, its viewer and glint-bench" ON)
-option(GLINT_BUILD_IO "Build glint::io (OpenImageIO image files)" ON)
+option(GLINT_BUILD_IO "Build glint::io (OpenImageIO image files: the tools, examples and io tests need it)" ${GLINT_TOP_LEVEL})
 option(GLINT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GLINT_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang, with GLINT_SANITIZE)" OFF)
 

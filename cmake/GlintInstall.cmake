@@ -3,13 +3,17 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 set(GLINT_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/glint)
-set(glint_install_targets glint)
-if(TARGET glint_io)
-  list(APPEND glint_install_targets glint_io)
-endif()
-install(TARGETS ${glint_install_targets} EXPORT glintTargets
+install(TARGETS glint EXPORT glintTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# glint::io in an export set of its own, which glintConfig.cmake loads only where OpenImageIO is found:
+# an engine that links the core alone never needs OpenImageIO.
+if(TARGET glint_io)
+  install(TARGETS glint_io EXPORT glintIoTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT glintIoTargets NAMESPACE glint:: DESTINATION ${GLINT_CMAKE_DIR})
+endif()
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/glint DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # GLSL includes for the engine's own shaders: add ${glint_GLSL_INCLUDE_DIR} to its shader include path
 # and #include "glint/<name>.glsl".

@@ -93,18 +93,34 @@ endif()
 add_test(NAME install.package
   COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${GLINT_CONSUMER_DIR}/prefix)
 set_tests_properties(install.package PROPERTIES FIXTURES_SETUP glint_installed LABELS consumer)
-add_test(NAME consumer.find_package
-  COMMAND ${CMAKE_COMMAND}
-    -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBINARY_DIR=${GLINT_CONSUMER_DIR}/find_package
-    -DPREFIX=${GLINT_CONSUMER_DIR}/prefix -DMODE=find_package -DGENERATOR=${CMAKE_GENERATOR}
-    -DSANITIZER_SOURCES=${GLINT_CONSUMER_SANITIZER_SOURCES} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
-set_tests_properties(consumer.find_package PROPERTIES FIXTURES_REQUIRED glint_installed LABELS consumer
-                     ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+# The installed package's glint::io is found with OpenImageIO and asked for by COMPONENTS io; without
+# OpenImageIO (pkg-config finding nothing) the core alone is found, builds and runs, and asking for io
+# fails with the reason. As a subproject glint builds no glint::io unless asked (GLINT_BUILD_IO), so the
+# add_subdirectory consumer runs without OpenImageIO too.
+function(glint_add_consumer_test name)
+  add_test(NAME consumer.${name}
+    COMMAND ${CMAKE_COMMAND}
+      -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBINARY_DIR=${GLINT_CONSUMER_DIR}/${name}
+      -DPREFIX=${GLINT_CONSUMER_DIR}/prefix -DMODE=find_package -DGENERATOR=${CMAKE_GENERATOR}
+      -DSANITIZER_SOURCES=${GLINT_CONSUMER_SANITIZER_SOURCES} ${ARGN} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
+  set_tests_properties(consumer.${name} PROPERTIES FIXTURES_REQUIRED glint_installed LABELS consumer
+                       ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" FAIL_REGULAR_EXPRESSION "validation (error|warning)")
+  set(GLINT_CONSUMER_TESTS ${GLINT_CONSUMER_TESTS} consumer.${name} PARENT_SCOPE)
+endfunction()
+set(GLINT_CONSUMER_TESTS consumer.add_subdirectory)
+if(TARGET glint::io)
+  glint_add_consumer_test(find_package -DCOMPONENTS=io -DEXPECT_IO=ON)
+  glint_add_consumer_test(find_package_io_without_openimageio -DCOMPONENTS=io -DHIDE_OPENIMAGEIO=ON
+                          "-DCONFIGURE_ERROR=component io: glint::io needs OpenImageIO")
+else()
+  glint_add_consumer_test(find_package -DEXPECT_IO=OFF)
+endif()
+glint_add_consumer_test(find_package_without_openimageio -DHIDE_OPENIMAGEIO=ON -DEXPECT_IO=OFF)
 add_test(NAME consumer.add_subdirectory
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer -DBINARY_DIR=${GLINT_CONSUMER_DIR}/add_subdirectory
     -DGLINT_SOURCE_DIR=${PROJECT_SOURCE_DIR} -DMODE=add_subdirectory -DGENERATOR=${CMAKE_GENERATOR}
-    -DSPIRV_CACHE_DIR=${GLINT_SPIRV_CACHE_DIR}
+    -DSPIRV_CACHE_DIR=${GLINT_SPIRV_CACHE_DIR} -DHIDE_OPENIMAGEIO=ON -DEXPECT_IO=OFF
     -DSANITIZER_SOURCES=${GLINT_CONSUMER_SANITIZER_SOURCES} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.cmake)
 set_tests_properties(consumer.add_subdirectory PROPERTIES LABELS consumer ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
                      FAIL_REGULAR_EXPRESSION "validation (error|warning)")
@@ -285,7 +301,7 @@ endif()
 if(GLINT_SANITIZE)
   # The consumers link the sanitized libglint.a, so they build with the same compiler and sanitizers
   # (CMake reads CC, CXX, CXXFLAGS and LDFLAGS when it first configures them).
-  set_property(TEST consumer.find_package consumer.add_subdirectory APPEND PROPERTY ENVIRONMENT
+  set_property(TEST ${GLINT_CONSUMER_TESTS} APPEND PROPERTY ENVIRONMENT
     ${GLINT_SANITIZER_ENVIRONMENT} CC=${CMAKE_C_COMPILER} CXX=${CMAKE_CXX_COMPILER}
     "CXXFLAGS=-fsanitize=address,undefined -fno-sanitize-recover=undefined" "LDFLAGS=-fsanitize=address,undefined")
 

@@ -1,12 +1,23 @@
 # A tiny engine-side project that links glint: through the installed package (find_package) or as a
-# subproject (add_subdirectory), chosen by GLINT_CONSUMER_MODE.
+# subproject (add_subdirectory), chosen by GLINT_CONSUMER_MODE. GLINT_CONSUMER_COMPONENTS: what
+# find_package asks for (io or nothing); GLINT_CONSUMER_EXPECT_IO (ON or OFF, if set): whether glint::io
+# must then be defined.
 cmake_minimum_required(VERSION 3.25)
 project(glint_consumer LANGUAGES C CXX)
 
 if(GLINT_CONSUMER_MODE STREQUAL "add_subdirectory")
   add_subdirectory(${GLINT_SOURCE_DIR} glint)
+elseif(GLINT_CONSUMER_COMPONENTS)
+  find_package(glint CONFIG REQUIRED COMPONENTS ${GLINT_CONSUMER_COMPONENTS})
 else()
   find_package(glint CONFIG REQUIRED)
+endif()
+if(DEFINED GLINT_CONSUMER_EXPECT_IO)
+  if(GLINT_CONSUMER_EXPECT_IO AND NOT TARGET glint::io)
+    message(FATAL_ERROR "glint::io is not defined")
+  elseif(NOT GLINT_CONSUMER_EXPECT_IO AND TARGET glint::io)
+    message(FATAL_ERROR "glint::io is defined, though OpenImageIO is not there")
+  endif()
 endif()
 
 add_executable(consumer main.cpp)
