@@ -97,13 +97,16 @@ struct HeadlessDevice::State {
   std::string lastMessage;
 
   ~State() {
-    if (device != VK_NULL_HANDLE) fn.vkDeviceWaitIdle(device);
+    // create() may have failed between loading two of these functions: each is tested before use.
+    if (device != VK_NULL_HANDLE && fn.vkDeviceWaitIdle != nullptr) fn.vkDeviceWaitIdle(device);
     context.reset();
-    if (fence != VK_NULL_HANDLE) fn.vkDestroyFence(device, fence, nullptr);
-    if (commandPool != VK_NULL_HANDLE) fn.vkDestroyCommandPool(device, commandPool, nullptr);
-    if (device != VK_NULL_HANDLE) fn.vkDestroyDevice(device, nullptr);
-    if (messenger != VK_NULL_HANDLE) fn.vkDestroyDebugUtilsMessengerEXT(instance, messenger, nullptr);
-    if (instance != VK_NULL_HANDLE) fn.vkDestroyInstance(instance, nullptr);
+    if (fence != VK_NULL_HANDLE && fn.vkDestroyFence != nullptr) fn.vkDestroyFence(device, fence, nullptr);
+    if (commandPool != VK_NULL_HANDLE && fn.vkDestroyCommandPool != nullptr)
+      fn.vkDestroyCommandPool(device, commandPool, nullptr);
+    if (device != VK_NULL_HANDLE && fn.vkDestroyDevice != nullptr) fn.vkDestroyDevice(device, nullptr);
+    if (messenger != VK_NULL_HANDLE && fn.vkDestroyDebugUtilsMessengerEXT != nullptr)
+      fn.vkDestroyDebugUtilsMessengerEXT(instance, messenger, nullptr);
+    if (instance != VK_NULL_HANDLE && fn.vkDestroyInstance != nullptr) fn.vkDestroyInstance(instance, nullptr);
     if (library != nullptr) dlclose(library);
   }
 
@@ -196,7 +199,7 @@ Status createInstance(State& s, const HeadlessDesc& desc) {
   info.ppEnabledLayerNames = layers.data();
   info.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
   info.ppEnabledExtensionNames = extensions.data();
-  VkResult result = s.fn.vkCreateInstance(&info, nullptr, &s.instance);
+  VkResult result = detail::nullOnFailure(s.fn.vkCreateInstance(&info, nullptr, &s.instance), s.instance);
   if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateInstance");
 
 #define GLINT_LOAD(name)                                                                \
@@ -210,7 +213,8 @@ Status createInstance(State& s, const HeadlessDesc& desc) {
     return fail(std::string("the instance has no ") + name);
 
   if (desc.validation) {
-    result = s.fn.vkCreateDebugUtilsMessengerEXT(s.instance, &messenger, nullptr, &s.messenger);
+    result = detail::nullOnFailure(s.fn.vkCreateDebugUtilsMessengerEXT(s.instance, &messenger, nullptr, &s.messenger),
+                                   s.messenger);
     if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateDebugUtilsMessengerEXT");
   }
   return {};
@@ -304,7 +308,7 @@ Status createDevice(State& s, const HeadlessDesc& desc) {
   for (uint32_t i = 0; i < requirements.extensionCount; ++i) extensions.push_back(requirements.extensions[i]);
   s.deviceInfo.enabledExtensionCount = static_cast<uint32_t>(extensions.size());
   s.deviceInfo.ppEnabledExtensionNames = extensions.data();
-  VkResult result = s.fn.vkCreateDevice(s.physicalDevice, &s.deviceInfo, nullptr, &s.device);
+  VkResult result = detail::nullOnFailure(s.fn.vkCreateDevice(s.physicalDevice, &s.deviceInfo, nullptr, &s.device), s.device);
   s.deviceInfo.pQueueCreateInfos = nullptr;  // pointed at locals
   s.deviceInfo.queueCreateInfoCount = 0;
   s.deviceInfo.ppEnabledExtensionNames = nullptr;
@@ -326,10 +330,10 @@ Status createDevice(State& s, const HeadlessDesc& desc) {
   VkCommandPoolCreateInfo pool{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pool.flags = VK_COMMAND_POOL_CREATE_TRANSIENT_BIT;
   pool.queueFamilyIndex = s.queueFamily;
-  result = s.fn.vkCreateCommandPool(s.device, &pool, nullptr, &s.commandPool);
+  result = detail::nullOnFailure(s.fn.vkCreateCommandPool(s.device, &pool, nullptr, &s.commandPool), s.commandPool);
   if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateCommandPool");
   VkFenceCreateInfo fence{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
-  result = s.fn.vkCreateFence(s.device, &fence, nullptr, &s.fence);
+  result = detail::nullOnFailure(s.fn.vkCreateFence(s.device, &fence, nullptr, &s.fence), s.fence);
   if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateFence");
 
   uint32_t familyCount = 0;

@@ -15,7 +15,9 @@ Result<ComputePipeline> createComputePipeline(const ContextState& context, const
   VkDescriptorSetLayoutCreateInfo setInfo{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
   setInfo.bindingCount = static_cast<uint32_t>(desc.bindings.size());
   setInfo.pBindings = desc.bindings.data();
-  VkResult result = vk.vkCreateDescriptorSetLayout(context.device, &setInfo, context.allocator, &out.setLayout);
+  VkResult result =
+      nullOnFailure(vk.vkCreateDescriptorSetLayout(context.device, &setInfo, context.allocator, &out.setLayout),
+                    out.setLayout);
   if (result != VK_SUCCESS) return fail(result, "vkCreateDescriptorSetLayout");
 
   VkPushConstantRange range{VK_SHADER_STAGE_COMPUTE_BIT, 0, desc.pushConstantSize};
@@ -24,7 +26,8 @@ Result<ComputePipeline> createComputePipeline(const ContextState& context, const
   layoutInfo.pSetLayouts = &out.setLayout;
   layoutInfo.pushConstantRangeCount = desc.pushConstantSize > 0 ? 1 : 0;
   layoutInfo.pPushConstantRanges = &range;
-  result = vk.vkCreatePipelineLayout(context.device, &layoutInfo, context.allocator, &out.layout);
+  result = nullOnFailure(vk.vkCreatePipelineLayout(context.device, &layoutInfo, context.allocator, &out.layout),
+                         out.layout);
   if (result != VK_SUCCESS) return fail(result, "vkCreatePipelineLayout");
 
   VkShaderModuleCreateInfo moduleInfo{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
@@ -47,13 +50,11 @@ Result<ComputePipeline> createComputePipeline(const ContextState& context, const
   pipelineInfo.stage.pName = "main";
   pipelineInfo.stage.pSpecializationInfo = desc.specializationEntries.empty() ? nullptr : &specialization;
   pipelineInfo.layout = out.layout;
-  result = vk.vkCreateComputePipelines(context.device, context.pipelineCache, 1, &pipelineInfo, context.allocator,
-                                       &out.pipeline);
+  result = nullOnFailure(vk.vkCreateComputePipelines(context.device, context.pipelineCache, 1, &pipelineInfo,
+                                                     context.allocator, &out.pipeline),
+                         out.pipeline);
   vk.vkDestroyShaderModule(context.device, module, context.allocator);
-  if (result != VK_SUCCESS) {
-    out.pipeline = VK_NULL_HANDLE;
-    return fail(result, "vkCreateComputePipelines");
-  }
+  if (result != VK_SUCCESS) return fail(result, "vkCreateComputePipelines");
   return out;
 }
 

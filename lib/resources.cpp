@@ -123,7 +123,7 @@ Result<GpuImage> createImage(const ContextState& context, const ImageDesc& desc)
   view.viewType = desc.viewType;
   view.format = desc.format;
   view.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, desc.mipLevels, 0, desc.arrayLayers};
-  result = context.vk.vkCreateImageView(context.device, &view, context.allocator, &out.view);
+  result = nullOnFailure(context.vk.vkCreateImageView(context.device, &view, context.allocator, &out.view), out.view);
   if (result != VK_SUCCESS) {
     destroy(context, out);
     return Status::vulkan(result, std::string("vkCreateImageView(") + desc.name + ")");

@@ -138,7 +138,8 @@ Result<SpecularLutBaker> SpecularLutBaker::create(Context& context, const Specul
   samplerInfo.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   samplerInfo.minLod = 0.0f;
   samplerInfo.maxLod = 0.0f;
-  VkResult result = c.vk.vkCreateSampler(c.device, &samplerInfo, c.allocator, &s->sampler);
+  VkResult result =
+      detail::nullOnFailure(c.vk.vkCreateSampler(c.device, &samplerInfo, c.allocator, &s->sampler), s->sampler);
   if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateSampler(specular LUT)");
 
   Result<VkDescriptorPool> pool = detail::createDescriptorPool(c, bindings, 1, "specular LUT bake");

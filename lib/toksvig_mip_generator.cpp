@@ -496,7 +496,8 @@ Status ToksvigMipGenerator::State::createOutputs() {
   samplerInfo.addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   samplerInfo.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   samplerInfo.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  const VkResult result = context->vk.vkCreateSampler(context->device, &samplerInfo, context->allocator, &sampler);
+  const VkResult result = detail::nullOnFailure(
+      context->vk.vkCreateSampler(context->device, &samplerInfo, context->allocator, &sampler), sampler);
   if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateSampler(Toksvig mip source)");
   return {};
 }

@@ -6,6 +6,15 @@
 
 namespace glint::detail {
 
+// A failed vkCreate* or vkAllocate* leaves its output handle undefined. Where cleanup destroys what a
+// member holds, the call goes through this, which nulls the handle on failure:
+//   VkResult result = nullOnFailure(vk.vkCreateSampler(device, &info, allocator, &sampler), sampler);
+template <class Handle>
+VkResult nullOnFailure(VkResult result, Handle& handle) {
+  if (result != VK_SUCCESS) handle = VK_NULL_HANDLE;
+  return result;
+}
+
 // Functions of the physical device, loaded with vkGetInstanceProcAddr(instance, ...).
 #define GLINT_INSTANCE_FUNCTIONS(X)             \
   X(vkGetPhysicalDeviceProperties)              \

@@ -470,7 +470,7 @@ Status WaveSim::State::createResources() {
   info.addressModeV = periodicY ? VK_SAMPLER_ADDRESS_MODE_REPEAT : VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   info.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   info.maxLod = 0.0f;
-  VkResult result = c.vk.vkCreateSampler(c.device, &info, c.allocator, &sampler);
+  VkResult result = detail::nullOnFailure(c.vk.vkCreateSampler(c.device, &info, c.allocator, &sampler), sampler);
   if (result != VK_SUCCESS) return Status::vulkan(result, "vkCreateSampler(WaveSim surface)");
 
   Result<detail::GpuBuffer> buffer =

@@ -55,6 +55,11 @@ std::string LedgerSnapshot::differenceFrom(const LedgerSnapshot& before) const {
 
 namespace {
 
+// The handle an injected failure leaves in a create's output. Vulkan leaves a failed create's output
+// undefined, so glint must not destroy it; a destroy of this value is counted as an unknown handle and
+// never reaches the driver.
+constexpr uint64_t kFailedHandle = 0xfa11edfa11ed0000ull;
+
 // The real functions the wrappers call: the loader's, which dispatch on any device of the instance.
 struct RealFunctions {
   PFN_vkGetInstanceProcAddr getInstanceProcAddr = nullptr;
@@ -111,23 +116,31 @@ struct LedgerState {
     counts.deviceMemoryBytes += int64_t(bytes);
   }
 
-  void destroyed(ObjectType type, uint64_t handle) {
-    if (handle == 0) return;  // destroying VK_NULL_HANDLE is valid and does nothing
+  // False when the real destroy must not see the handle: the value a failed create left (below).
+  bool destroyed(ObjectType type, uint64_t handle) {
+    if (handle == 0) return true;  // destroying VK_NULL_HANDLE is valid and does nothing
     std::lock_guard lock(mutex);
     auto found = live.find({type, handle});
     if (found == live.end()) {
       ++counts.unknownHandles;
-      return;
+      return handle != kFailedHandle;
     }
     --counts.liveObjects[size_t(type)];
     counts.deviceMemoryBytes -= int64_t(found->second);
     live.erase(found);
+    return true;
   }
 };
 
 LedgerState& state() {
   static LedgerState instance;
   return instance;
+}
+
+// What a failed create leaves in its output: Vulkan leaves it undefined, so glint must not destroy it.
+template <class Handle>
+Handle failedHandle() {
+  return reinterpret_cast<Handle>(kFailedHandle);
 }
 
 template <class Handle>
@@ -194,7 +207,7 @@ VKAPI_ATTR void* VKAPI_CALL reallocateHost(void* user, void* original, size_t si
     LedgerState& s = state();                                                                            \
     s.checkAllocator(allocator);                                                                         \
     if (s.fails(Failure::vulkanCall)) {                                                                  \
-      *out = VK_NULL_HANDLE;                                                                             \
+      *out = failedHandle<Vk##name>();                                                                   \
       return VK_ERROR_OUT_OF_HOST_MEMORY;                                                                \
     }                                                                                                    \
     const VkResult result = s.real.create##name(device, info, allocator, out);                          \
@@ -205,8 +218,7 @@ VKAPI_ATTR void* VKAPI_CALL reallocateHost(void* user, void* original, size_t si
                                            const VkAllocationCallbacks* allocator) {                    \
     LedgerState& s = state();                                                                            \
     s.checkAllocator(allocator);                                                                         \
-    s.destroyed(ObjectType::name, handleValue(handle));                                                  \
-    s.real.destroy##name(device, handle, allocator);                                                     \
+    if (s.destroyed(ObjectType::name, handleValue(handle))) s.real.destroy##name(device, handle, allocator); \
   }
 GLINT_LEDGER_OBJECTS(GLINT_LEDGER_WRAP)
 #undef GLINT_LEDGER_WRAP
@@ -217,7 +229,7 @@ VkResult createPipelines(Create create, VkDevice device, VkPipelineCache cache, 
   LedgerState& s = state();
   s.checkAllocator(allocator);
   if (s.fails(Failure::vulkanCall)) {
-    std::fill(out, out + count, VK_NULL_HANDLE);
+    std::fill(out, out + count, failedHandle<VkPipeline>());
     return VK_ERROR_OUT_OF_HOST_MEMORY;
   }
   const VkResult result = create(device, cache, count, infos, allocator, out);
@@ -242,8 +254,7 @@ VKAPI_ATTR VkResult VKAPI_CALL createGraphicsPipelines(VkDevice device, VkPipeli
 VKAPI_ATTR void VKAPI_CALL destroyPipeline(VkDevice device, VkPipeline pipeline, const VkAllocationCallbacks* allocator) {
   LedgerState& s = state();
   s.checkAllocator(allocator);
-  s.destroyed(ObjectType::Pipeline, handleValue(pipeline));
-  s.real.destroyPipeline(device, pipeline, allocator);
+  if (s.destroyed(ObjectType::Pipeline, handleValue(pipeline))) s.real.destroyPipeline(device, pipeline, allocator);
 }
 
 VKAPI_ATTR VkResult VKAPI_CALL allocateMemory(VkDevice device, const VkMemoryAllocateInfo* info,
@@ -251,7 +262,7 @@ VKAPI_ATTR VkResult VKAPI_CALL allocateMemory(VkDevice device, const VkMemoryAll
   LedgerState& s = state();
   s.checkAllocator(allocator);
   if (s.fails(Failure::vulkanCall)) {
-    *out = VK_NULL_HANDLE;
+    *out = failedHandle<VkDeviceMemory>();
     return VK_ERROR_OUT_OF_DEVICE_MEMORY;
   }
   const VkResult result = s.real.allocateMemory(device, info, allocator, out);
@@ -262,8 +273,7 @@ VKAPI_ATTR VkResult VKAPI_CALL allocateMemory(VkDevice device, const VkMemoryAll
 VKAPI_ATTR void VKAPI_CALL freeMemory(VkDevice device, VkDeviceMemory memory, const VkAllocationCallbacks* allocator) {
   LedgerState& s = state();
   s.checkAllocator(allocator);
-  s.destroyed(ObjectType::DeviceMemory, handleValue(memory));
-  s.real.freeMemory(device, memory, allocator);
+  if (s.destroyed(ObjectType::DeviceMemory, handleValue(memory))) s.real.freeMemory(device, memory, allocator);
 }
 
 // Descriptor sets go with their pool, so they are not counted; their allocation can still fail.
@@ -271,7 +281,7 @@ VKAPI_ATTR VkResult VKAPI_CALL allocateDescriptorSets(VkDevice device, const VkD
                                                       VkDescriptorSet* out) {
   LedgerState& s = state();
   if (s.fails(Failure::vulkanCall)) {
-    std::fill(out, out + info->descriptorSetCount, VK_NULL_HANDLE);
+    std::fill(out, out + info->descriptorSetCount, failedHandle<VkDescriptorSet>());
     return VK_ERROR_OUT_OF_POOL_MEMORY;
   }
   return s.real.allocateDescriptorSets(device, info, out);
