@@ -75,8 +75,8 @@ class DescriptorWriter {
   std::vector<Pending> pending_;
 };
 
-// ceil(a / b)
-inline uint32_t divideRoundingUp(uint32_t a, uint32_t b) { return (a + b - 1) / b; }
+// ceil(a / b), in 64 bits so that an a near UINT32_MAX (a step count, say) does not wrap.
+inline uint32_t divideRoundingUp(uint32_t a, uint32_t b) { return uint32_t((uint64_t(a) + b - 1) / b); }
 
 // Binds a compute pipeline and its one descriptor set.
 inline void bindCompute(const ContextState& context, VkCommandBuffer cmd, const ComputePipeline& pipeline,

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "gpu.h"
+#include "pipelines.h"
 #include "wave_test_support.h"
 
 using namespace glint;
@@ -141,6 +142,15 @@ void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
 }
 
 }  // namespace
+
+// recordSteps takes any uint32_t count: its blocked dispatch count, ceil(count / limit), must not wrap
+// (it did near UINT32_MAX: 0 dispatches for 2^32 - 1 steps, the surface published unwritten).
+TEST_CASE("the blocked dispatch count of a step count near UINT32_MAX does not wrap", "[wave]") {
+  CHECK(detail::divideRoundingUp(0xffffffffu, 2) == 0x80000000u);
+  CHECK(detail::divideRoundingUp(0xffffffffu, 8) == 0x20000000u);
+  CHECK(detail::divideRoundingUp(0xfffffff9u, 8) == 0x20000000u);
+  CHECK(detail::divideRoundingUp(17, 8) == 3);
+}
 
 TEST_CASE("blocked steps equal one step per dispatch bit for bit, every boundary set-up", "[wave]") {
   test::GpuTest gpu;

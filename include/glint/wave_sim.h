@@ -270,8 +270,9 @@ class WaveSim {
   Status removeBody(uint32_t index);
 
   // Replaces the whole state at the next record() (previousHeight empty: at rest, h_prev = h).
-  // width * height values each, row-major, finite. Host memory for the upload (F slots) is allocated
-  // at the first call; it may fail with outOfMemory.
+  // width * height values each, row-major, finite. Host memory for the upload (F slots of 8 bytes a
+  // cell) is allocated at the first call; it may fail with outOfMemory, or with invalidArgument when
+  // that ring would be larger than the device's maxBufferSize (the message says so).
   Status setState(std::span<const float> height, std::span<const float> previousHeight = {});
 
   // The obstacle mask (rocks, shore): width * height bytes, row-major, non-zero = obstacle. Obstacle
