@@ -56,6 +56,10 @@ Status validate(const detail::ContextState& context, const SpecularLutDesc& desc
     if (!std::isfinite(s) || !(s > 0.0f))
       return invalid("SpecularLutDesc.exponents[" + std::to_string(i) + "] = " + std::to_string(s) +
                      ": must be finite and > 0");
+    if (desc.layout == SpecularLutLayout::warped && s < kSpecularLutWarpedMinExponent)
+      return invalid("SpecularLutDesc.exponents[" + std::to_string(i) + "] = " + std::to_string(s) +
+                     ": the warped layout takes exponents from 0.001 (below, its cosine axis loses fp32 "
+                     "precision); the seed layout takes any exponent > 0");
   }
   if (desc.exponents.size() > limits.maxImageArrayLayers)
     return invalid("SpecularLutDesc.exponents has " + std::to_string(desc.exponents.size()) +

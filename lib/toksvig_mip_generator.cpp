@@ -684,6 +684,9 @@ Status checkRecord(const ToksvigMipGeneratorDesc& desc, const ToksvigMipRecordDe
     if (!keepsContents(record.sourceAfter.layout))
       return invalid(r + ".sourceAfter.layout = " + std::to_string(int(record.sourceAfter.layout)) +
                      ": not a layout to hand an image back in");
+    // A barrier to no stage would order the hand-back before nothing the engine does next.
+    if (record.sourceAfter.stages == VK_PIPELINE_STAGE_2_NONE)
+      return invalid(r + ".sourceAfter.stages = 0: name the stages that use the normal map next");
   }
   if (desc.roughness == RoughnessSource::host) {
     if (record.hostRoughness.empty() && !roughnessUploaded)
@@ -699,6 +702,8 @@ Status checkRecord(const ToksvigMipGeneratorDesc& desc, const ToksvigMipRecordDe
     if (!keepsContents(record.roughnessAfter.layout))
       return invalid(r + ".roughnessAfter.layout = " + std::to_string(int(record.roughnessAfter.layout)) +
                      ": not a layout to hand an image back in");
+    if (record.roughnessAfter.stages == VK_PIPELINE_STAGE_2_NONE)
+      return invalid(r + ".roughnessAfter.stages = 0: name the stages that use the roughness map next");
   }
   if (!isOutputLayout(record.outputsAfter.layout))
     return invalid(r + ".outputsAfter.layout = " + std::to_string(int(record.outputsAfter.layout)) +

@@ -145,6 +145,12 @@ Status checkEdges(const WaveSimDesc& desc) {
   return {};
 }
 
+// Footprints a frame may land: each drop's, and two a body (its old pose lifted, its new one pressed
+// in), each with its copies across periodic seams (reference::periodicCopies).
+uint32_t footprintCapacity(const WaveSimDesc& desc) {
+  return (desc.maxDropsPerFrame + 2 * desc.maxBodies) * reference::maxPeriodicCopies(desc.edges);
+}
+
 Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc& desc) {
   const uint32_t maxSize = context.properties.limits.maxImageDimension2D;
   if (desc.width < 2 || desc.width > maxSize)
@@ -210,6 +216,27 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
   // create at 2 and 4 and about 2.7 times that at 8, which an engine should choose to pay; the tiles
   // run slowly there (see WaveSimDesc::substepsPerDispatch); no GPU has been measured.
   if (derived.substeps == 0) derived.substeps = 1;
+  // Storage images a pipeline binds: the blocked step 6, the disturbance pass 4 (5 with a blend image),
+  // the one-step pass and the publish 3. Vulkan guarantees 4 per stage.
+  const uint32_t storageImages = derived.substeps > 1 ? 6 : desc.blendFormat != VK_FORMAT_UNDEFINED ? 5 : 4;
+  const uint32_t storageImageLimit = context.properties.limits.maxPerStageDescriptorStorageImages;
+  if (storageImages > storageImageLimit)
+    return Status::error(ErrorCode::missingFeature,
+                         "WaveSimDesc: " + std::string(derived.substeps > 1 ? "substepsPerDispatch > 1" : "blendFormat") +
+                             " needs " + std::to_string(storageImages) +
+                             " storage images per stage, the device allows " + std::to_string(storageImageLimit));
+  // The footprint ring is bound whole as one storage buffer.
+  const uint64_t footprintBytes = uint64_t(std::max(footprintCapacity(desc), 1u)) *
+                                  sizeof(gpu::WaveFootprintData) * desc.framesInFlight;
+  const uint32_t bufferRange = context.properties.limits.maxStorageBufferRange;
+  if (footprintBytes > bufferRange)
+    return invalid("WaveSimDesc: maxDropsPerFrame = " + std::to_string(desc.maxDropsPerFrame) +
+                   ", maxBodies = " + std::to_string(desc.maxBodies) + " and framesInFlight = " +
+                   std::to_string(desc.framesInFlight) + " (with " +
+                   std::to_string(reference::maxPeriodicCopies(desc.edges)) +
+                   " copies of each footprint across periodic edges) need a footprint ring of " +
+                   std::to_string(footprintBytes) + " bytes; the device's maxStorageBufferRange is " +
+                   std::to_string(bufferRange));
   derived.stepRate = desc.stepRate;
   if (desc.courantSquared != 0.0f) {
     if (!(isFiniteNumber(desc.courantSquared) && desc.courantSquared > 0.0f))
@@ -484,8 +511,7 @@ Status WaveSim::State::createResources() {
   if (!buffer) return buffer.status();
   counterReadback = buffer.value();
   std::memset(counterReadback.mapped, 0, counterReadback.size);
-  // Each footprint lands with its copies across periodic seams (reference::periodicCopies).
-  footprintCapacity = (desc.maxDropsPerFrame + 2 * desc.maxBodies) * reference::maxPeriodicCopies(desc.edges);
+  footprintCapacity = glint::footprintCapacity(desc);
   const VkDeviceSize footprintBytes =
       VkDeviceSize(std::max(footprintCapacity, 1u)) * sizeof(gpu::WaveFootprintData) * desc.framesInFlight;
   buffer = detail::createBuffer(c, footprintBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, detail::MemoryUse::hostVisible,
@@ -1168,6 +1194,10 @@ Status WaveSim::recordObstacleCopy(VkCommandBuffer cmd, const WaveObstacleImage&
   if (source.state.layout == VK_IMAGE_LAYOUT_UNDEFINED || source.state.layout == VK_IMAGE_LAYOUT_PREINITIALIZED)
     return invalid("WaveObstacleImage.state.layout = " + std::to_string(source.state.layout) +
                    ": the image holds no defined contents in that layout");
+  // The image is handed back in the same state, and a barrier to no stage orders its layout change
+  // before nothing the engine does next.
+  if (source.state.stages == VK_PIPELINE_STAGE_2_NONE)
+    return invalid("WaveObstacleImage.state.stages = 0: name the stages that wrote the mask and that use it next");
 
   const detail::VulkanFunctions& vk = s.context->vk;
   const VkImageSubresourceRange sourceRange = detail::colorRange(source.mipLevel, 1, source.arrayLayer, 1);

@@ -278,6 +278,16 @@ TEST_CASE("bad SpecularLutDescs are errors that name the field", "[specular_lut]
   expectError(desc, "SpecularLutDesc.exponents[0] = nan");
   desc.exponents = {INFINITY};
   expectError(desc, "SpecularLutDesc.exponents[0] = inf");
+  // A tiny exponent: the warped layout's cosine axis would end at 0 (a NaN lookup); the seed layout
+  // holds it.
+  desc.exponents = {8.0f, 1e-10f};
+  desc.layout = SpecularLutLayout::warped;
+  expectError(desc, "SpecularLutDesc.exponents[1] = 0.000000: the warped layout takes exponents from 0.001");
+  desc.exponents = {kSpecularLutWarpedMinExponent};
+  GLINT_REQUIRE_OK(SpecularLutBaker::create(test::context(), desc));
+  desc.exponents = {1e-10f};
+  desc.layout = SpecularLutLayout::seed;
+  GLINT_REQUIRE_OK(SpecularLutBaker::create(test::context(), desc));
   desc = good;
   desc.exponents.assign(test::context().limits().maxImageArrayLayers + 1, 8.0f);
   expectError(desc, "SpecularLutDesc.exponents has");

@@ -542,7 +542,28 @@ TEST_CASE("bad descriptions are refused with the field and value named", "[toksv
   GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) {
     ToksvigMipRecordDesc record;  // sourceBefore.layout = UNDEFINED
     CHECK(fromImage->record(cmd, record).message().find("sourceBefore.layout = 0") != std::string::npos);
+    // Handed back to no stage: the layout change back would be ordered before nothing.
+    record.sourceBefore = kSampledByCompute;
+    record.sourceAfter = kSampledByCompute;
+    record.sourceAfter.stages = VK_PIPELINE_STAGE_2_NONE;
+    CHECK(fromImage->record(cmd, record).message().find("sourceAfter.stages = 0") != std::string::npos);
   }));
+  desc = good;
+  desc.roughness = RoughnessSource::engineImage;
+  desc.roughnessImage = engine;
+  Result<ToksvigMipGenerator> withRoughness = ToksvigMipGenerator::create(context, desc);
+  GLINT_REQUIRE_OK(withRoughness);
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) {
+    std::vector<std::byte> texels(64 * 32 * 4);
+    ToksvigMipRecordDesc record;
+    record.hostPixels = texels;
+    record.roughnessBefore = kSampledByCompute;
+    record.roughnessAfter = kSampledByCompute;
+    record.roughnessAfter.stages = VK_PIPELINE_STAGE_2_NONE;
+    CHECK(withRoughness->record(cmd, record).message().find("roughnessAfter.stages = 0") != std::string::npos);
+  }));
+  CHECK(withRoughness->outputState().layout == VK_IMAGE_LAYOUT_UNDEFINED);  // nothing was recorded
+  withRoughness = Status::error(ErrorCode::invalidArgument, "destroyed");
   fromImage = Status::error(ErrorCode::invalidArgument, "destroyed");  // the generators go before the image
   generator = Status::error(ErrorCode::invalidArgument, "destroyed");
   detail::destroy(context.state(), image.value());

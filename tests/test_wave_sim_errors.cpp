@@ -231,6 +231,46 @@ TEST_CASE("WaveSim's blocked kernel: a bad value is named, and the shared tiles 
   CHECK(plain->substepsPerDispatch() == 1);  // automatic: one step a dispatch
 }
 
+TEST_CASE("WaveSim refuses what the device's descriptor limits cannot bind and names the limit", "[wave][errors]") {
+  test::GpuTest gpu;
+  // A Context whose device reports Vulkan's minimum of 4 storage images per stage: the blocked step
+  // binds 6 and the disturbance pass with a blend image 5.
+  Result<Context> small = Context::create(test::device().contextDesc());
+  GLINT_REQUIRE_OK(small);
+  small->state().properties.limits.maxPerStageDescriptorStorageImages = 4;
+  auto refused = [&](const WaveSimDesc& desc, ErrorCode code, std::initializer_list<const char*> fragments) {
+    Result<WaveSim> sim = WaveSim::create(small.value(), desc);
+    REQUIRE_FALSE(sim.ok());
+    INFO(sim.message());
+    CHECK(sim.status().code() == code);
+    for (const char* fragment : fragments) CHECK(sim.message().find(fragment) != std::string::npos);
+  };
+  WaveSimDesc desc;
+  desc.width = desc.height = 16;
+  desc.substepsPerDispatch = 2;
+  refused(desc, ErrorCode::missingFeature, {"substepsPerDispatch > 1", "needs 6 storage images", "allows 4"});
+  desc.substepsPerDispatch = 1;
+  desc.blendFormat = VK_FORMAT_R16_SFLOAT;
+  refused(desc, ErrorCode::missingFeature, {"blendFormat", "needs 5 storage images", "allows 4"});
+  desc.blendFormat = VK_FORMAT_UNDEFINED;
+  GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
+  small->state().properties.limits.maxPerStageDescriptorStorageImages = 6;
+  desc.substepsPerDispatch = 2;
+  GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
+
+  // The footprint ring is one storage buffer: (64 drops + 2 x 4 bodies) x 32 bytes x 2 frames = 4608.
+  desc = WaveSimDesc{};
+  desc.width = desc.height = 16;
+  small->state().properties.limits.maxStorageBufferRange = 4607;
+  refused(desc, ErrorCode::invalidArgument,
+          {"maxDropsPerFrame = 64", "maxBodies = 4", "framesInFlight = 2", "4608 bytes", "maxStorageBufferRange is 4607"});
+  small->state().properties.limits.maxStorageBufferRange = 4608;
+  GLINT_REQUIRE_OK(WaveSim::create(small.value(), desc));
+  // Periodic edges on both axes land each footprint up to 9 times.
+  desc.edges = WaveEdges::all(WaveBoundary::periodic);
+  refused(desc, ErrorCode::invalidArgument, {"with 9 copies", "41472 bytes"});
+}
+
 TEST_CASE("WaveSim can raise its step rate to stay stable, when asked", "[wave][errors]") {
   test::GpuTest gpu;
   WaveSimDesc desc;
@@ -334,6 +374,9 @@ TEST_CASE("WaveSim rejects bad calls: masks, drops, bodies and states that do no
   image.height = 20;
   image.state.layout = VK_IMAGE_LAYOUT_UNDEFINED;
   expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.state.layout = 0"});
+  image.state = kTransferSource;
+  image.state.stages = VK_PIPELINE_STAGE_2_NONE;  // handed back to no stage
+  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.state.stages = 0"});
 
   // The object still works after all that: the two queued drops land.
   GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { CHECK(sim.record(cmd, kNaN) == 0); }));

@@ -53,9 +53,14 @@ inline constexpr ImageState kSpecularLutSampledByFragment{VK_IMAGE_LAYOUT_SHADER
                                                           VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
                                                           VK_ACCESS_2_SHADER_SAMPLED_READ_BIT};
 
+// The smallest exponent the warped layout takes: below it the end of its cosine axis,
+// 1 - 1/sqrt(1 + 126 s), loses its fp32 precision (and is 0 from s of about 5e-10 down).
+inline constexpr float kSpecularLutWarpedMinExponent = 1e-3f;
+
 struct SpecularLutDesc {
-  // Blinn-Phong exponents, one layer each, in this order: finite and > 0, at most maxImageArrayLayers.
-  // (The warped layout's error bound is measured for 1..512.)
+  // Blinn-Phong exponents, one layer each, in this order: finite and > 0 (the warped layout: at least
+  // kSpecularLutWarpedMinExponent), at most maxImageArrayLayers. (The warped layout's error bound is
+  // measured for 1..512.)
   std::vector<float> exponents;
   // Texels per layer: 2 .. maxImageDimension2D each.
   uint32_t width = 128;

@@ -113,7 +113,11 @@ void fuzzSpecularLut(glint::fuzz::FuzzInput& input, glint::Context& context, uin
 
   glint::Result<glint::SpecularLutBaker> baker = glint::SpecularLutBaker::create(context, desc);
   if (!baker) return checkRefusal(baker.status(), "SpecularLutDesc");
-  for (float s : desc.exponents) GLINT_FUZZ_CHECK(std::isfinite(s) && s > 0.0f, "exponent %g accepted", double(s));
+  for (float s : desc.exponents) {
+    GLINT_FUZZ_CHECK(std::isfinite(s) && s > 0.0f, "exponent %g accepted", double(s));
+    GLINT_FUZZ_CHECK(desc.layout != glint::SpecularLutLayout::warped || s >= glint::kSpecularLutWarpedMinExponent,
+                     "exponent %g accepted for the warped layout", double(s));
+  }
   GLINT_FUZZ_CHECK(baker->image() != VK_NULL_HANDLE && baker->view() != VK_NULL_HANDLE, "no table");
 }
 
