@@ -153,8 +153,9 @@ if(TARGET glint-bake)
     set(name tools.bake_lut.${layout}_${format})
     set(file ${GLINT_LUT_OUT}/lut_${layout}_${format}.exr)
     add_test(NAME ${name}
-      COMMAND glint-bake lut --exponent ${exponents} --size 48 --format ${format} --layout ${layout} --validate
-              --out ${file})
+      COMMAND ${CMAKE_COMMAND} -DFILES=${file} -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_files.cmake
+              -- $<TARGET_FILE:glint-bake> lut --exponent ${exponents} --size 48 --format ${format} --layout ${layout}
+                 --validate --out ${file})
     set_tests_properties(${name} PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
                          FIXTURES_SETUP ${name} FAIL_REGULAR_EXPRESSION "validation (error|warning)")
     add_test(NAME ${name}.check COMMAND check_lut_file ${file} ${layout} ${format} 48 ${exponents})
@@ -197,9 +198,11 @@ if(TARGET glint-bake)
       if(where STREQUAL "cpu")
         set(cpu_flag --cpu)
       endif()
+      set(files "${GLINT_MIPS_OUT}/${name}_${where}.exr;${GLINT_MIPS_OUT}/${name}_${where}_alpha.exr")
       add_test(NAME ${test}.${where}
-        COMMAND glint-bake mips ${GLINT_NORMALS}/${map} --out ${GLINT_MIPS_OUT}/${name}_${where}.exr
-                --roughness ${GLINT_MIPS_OUT}/${name}_${where}_alpha.exr ${ARGN} ${cpu_flag})
+        COMMAND ${CMAKE_COMMAND} "-DFILES=${files}" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_files.cmake
+                -- $<TARGET_FILE:glint-bake> mips ${GLINT_NORMALS}/${map} --out ${GLINT_MIPS_OUT}/${name}_${where}.exr
+                   --roughness ${GLINT_MIPS_OUT}/${name}_${where}_alpha.exr ${ARGN} ${cpu_flag})
       set_tests_properties(${test}.${where} PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}"
                            FIXTURES_SETUP ${test}.${where} FAIL_REGULAR_EXPRESSION "validation (error|warning)")
     endforeach()
@@ -337,8 +340,11 @@ if(TARGET glint-info)
   set_tests_properties(tool.glint-info PROPERTIES LABELS tools
                        FAIL_REGULAR_EXPRESSION "validation (error|warning)"
                        ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
-  add_test(NAME tool.glint-info.bad-argument COMMAND glint-info --no-such-option)
-  set_tests_properties(tool.glint-info.bad-argument PROPERTIES LABELS tools WILL_FAIL TRUE
+  # Refused with its own one-line message (not any non-zero exit: a sanitizer report exits 1 too).
+  add_test(NAME tool.glint-info.bad-argument
+    COMMAND ${CMAKE_COMMAND} "-DEXPECT=^glint-info: .*not expected: --no-such-option"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake -- $<TARGET_FILE:glint-info> --no-such-option)
+  set_tests_properties(tool.glint-info.bad-argument PROPERTIES LABELS tools
                        ENVIRONMENT "${GLINT_TEST_ENVIRONMENT};${GLINT_SANITIZER_ENVIRONMENT}")
 endif()
 

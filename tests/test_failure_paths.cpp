@@ -38,13 +38,52 @@ const char* name(test::Failure kind) {
 
 }  // namespace
 
-TEST_CASE("Context::create fails cleanly when allocations fail", "[failures]") {
+namespace {
+
+// Entry points that return null for one function name: a loader or driver without it.
+const char* gMissingFunction = "";
+PFN_vkGetInstanceProcAddr gRealInstanceProcAddr = nullptr;
+PFN_vkGetDeviceProcAddr gRealDeviceProcAddr = nullptr;
+
+VKAPI_ATTR PFN_vkVoidFunction VKAPI_CALL instanceProcAddrWithout(VkInstance instance, const char* function) {
+  return std::strcmp(function, gMissingFunction) == 0 ? nullptr : gRealInstanceProcAddr(instance, function);
+}
+
+VKAPI_ATTR PFN_vkVoidFunction VKAPI_CALL deviceProcAddrWithout(VkDevice device, const char* function) {
+  return std::strcmp(function, gMissingFunction) == 0 ? nullptr : gRealDeviceProcAddr(device, function);
+}
+
+}  // namespace
+
+// Context::create allocates nothing (no Vulkan object, nothing through the callbacks), so the sweeps
+// find no failure point; what can fail is loading its functions, each named in the error.
+TEST_CASE("Context::create allocates nothing that can fail, and names a function it cannot load", "[failures]") {
   test::GpuTest gpu;
-  const ContextDesc desc = test::device().contextDesc();
+  ContextDesc desc = test::device().contextDesc();
   for (test::Failure kind : kAllFailures) {
     INFO(name(kind));
-    test::sweepFailures(kind, [&] { return Context::create(desc).status(); });
+    CHECK(test::sweepFailures(kind, [&] { return Context::create(desc).status(); }) == 0);
   }
+  gRealInstanceProcAddr = desc.getInstanceProcAddr;
+  gRealDeviceProcAddr = desc.getDeviceProcAddr != nullptr
+                            ? desc.getDeviceProcAddr
+                            : test::device().getDeviceProcAddr();
+  desc.getInstanceProcAddr = &instanceProcAddrWithout;
+  desc.getDeviceProcAddr = &deviceProcAddrWithout;
+  const std::pair<const char*, const char*> cases[] = {
+      {"vkGetPhysicalDeviceProperties2", "ContextDesc.getInstanceProcAddr returned null for vkGetPhysicalDeviceProperties2"},
+      {"vkCmdDispatch", "could not load the device function vkCmdDispatch"},
+      {"vkCmdPipelineBarrier2", "could not load the device function vkCmdPipelineBarrier2"}};
+  for (const auto& [function, message] : cases) {
+    gMissingFunction = function;
+    Result<Context> context = Context::create(desc);
+    REQUIRE_FALSE(context.ok());
+    INFO(context.message());
+    CHECK(context.status().code() == ErrorCode::missingFeature);
+    CHECK(context.message().find(message) != std::string::npos);
+  }
+  gMissingFunction = "";
+  GLINT_REQUIRE_OK(Context::create(desc));  // the wrappers themselves load everything
 }
 
 TEST_CASE("the self-test kernel (pipeline, image, descriptors) fails cleanly at every allocation", "[failures]") {

@@ -104,13 +104,15 @@ TEST_CASE("bad files get errors that name the file and the problem", "[io][error
     Result<io::FloatImage> image = io::readImage(kOutput + "garbage.png");
     CHECK(image.status().code() == ErrorCode::invalidFile);
     CHECK(image.message().find("garbage.png") != std::string::npos);
+    CHECK(image.message().find("not an image") != std::string::npos);
   }
   SECTION("truncated") {
     const std::string whole = readBytes(kNormals + "pmndrs_normals_0001.png");
     writeBytes(kOutput + "truncated.png", whole.substr(0, whole.size() / 3));
     Result<io::FloatImage> image = io::readImage(kOutput + "truncated.png");
-    CHECK_FALSE(image.ok());
+    CHECK(image.status().code() == ErrorCode::invalidFile);
     CHECK(image.message().find("truncated.png") != std::string::npos);
+    CHECK(image.message().find("cannot read the pixels (truncated or corrupt?)") != std::string::npos);
   }
   SECTION("a directory") {
     Result<io::FloatImage> image = io::readImage(kOutput);

@@ -57,6 +57,12 @@ void expectError(const Result<io::NormalMapFile>& result, const std::string& fil
   CHECK(result.message().find(problem) != std::string::npos);
 }
 
+// A file that is there but wrong: invalidFile (io.h), as opposed to one that cannot be opened (ioError).
+void expectInvalidFile(const Result<io::NormalMapFile>& result, const std::string& file, const std::string& problem) {
+  expectError(result, file, problem);
+  CHECK(result.status().code() == ErrorCode::invalidFile);
+}
+
 }  // namespace
 
 TEST_CASE("a real 8-bit normal map reads as its own 8-bit codes", "[io][normals]") {
@@ -175,24 +181,22 @@ TEST_CASE("bad normal-map files get a clear error, never a crash", "[io][normals
     writeBytes(kOutput + "empty_normals.png", "");
     expectError(io::readNormalMap(kOutput + "empty_normals.png"), "empty_normals.png", "empty file");
     writeBytes(kOutput + "corrupt_normals.png", "\x89PNG\r\n\x1a\n but then nothing a PNG has");
-    expectError(io::readNormalMap(kOutput + "corrupt_normals.png"), "corrupt_normals.png", "");
-    CHECK_FALSE(io::readNormalMap(kOutput + "corrupt_normals.png").ok());
+    expectInvalidFile(io::readNormalMap(kOutput + "corrupt_normals.png"), "corrupt_normals.png",
+                      "not an image OpenImageIO can read");
     expectError(io::readNormalMap(kOutput), kOutput, "directory");
   }
   SECTION("truncated") {
     std::ifstream in(kNormals + "pmndrs_normals_0020.png", std::ios::binary);
     const std::string whole((std::istreambuf_iterator<char>(in)), {});
     writeBytes(kOutput + "truncated_normals.png", whole.substr(0, whole.size() / 2));
-    expectError(io::readNormalMap(kOutput + "truncated_normals.png"), "truncated_normals.png", "");
-    CHECK_FALSE(io::readNormalMap(kOutput + "truncated_normals.png").ok());
+    expectInvalidFile(io::readNormalMap(kOutput + "truncated_normals.png"), "truncated_normals.png",
+                      "cannot read the pixels (truncated or corrupt?)");
   }
   SECTION("zero and absurd sizes") {
     writeBytes(kOutput + "absurd.tga", tgaHeader(40000, 40000));
     expectError(io::readNormalMap(kOutput + "absurd.tga"), "absurd.tga", "absurd size 40000 x 40000");
     writeBytes(kOutput + "zero.tga", tgaHeader(0, 16));
-    Result<io::NormalMapFile> zero = io::readNormalMap(kOutput + "zero.tga");
-    REQUIRE_FALSE(zero.ok());
-    CHECK(zero.message().find("zero.tga") != std::string::npos);
+    expectInvalidFile(io::readNormalMap(kOutput + "zero.tga"), "zero.tga", "zero size (0 x 16)");
     // A size within the limits whose pixels are not there.
     writeBytes(kOutput + "no_pixels.tga", tgaHeader(2000, 2000));
     expectError(io::readNormalMap(kOutput + "no_pixels.tga"), "no_pixels.tga", "truncated or corrupt");

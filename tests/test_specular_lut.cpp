@@ -88,7 +88,8 @@ TEST_CASE("the seed layout's reference table has the slide's corners", "[specula
     const float y = float(j) / float(height - 1);
     const float beyond = table[size_t(j) * width + width - 1];
     CHECK(beyond == toksvig::factor(std::sqrt(y), s));
-    CHECK(beyond == toksvig::specularFromDots(std::sqrt(y), y, s));
+    const double r = std::sqrt(double(y));  // ft written out: r / (r + s (1 - r))
+    CHECK(beyond == Approx(r / (r + double(s) * (1.0 - r))).epsilon(1e-6));
   }
 }
 
@@ -240,12 +241,26 @@ TEST_CASE("a baker records again after its table was read, and hands it out as a
   desc.finalState = kTransferSource;
   Result<SpecularLutBaker> baker = SpecularLutBaker::create(test::context(), desc);
   GLINT_REQUIRE_OK(baker);
+  // Each read must hold the whole reference table (R16F: within one fp16 step).
+  const std::vector<float> expected = reference::bakeTable(SpecularLutLayout::warped, 32, 16, 16.0f);
+  auto mismatches = [&](const std::vector<float>& texels) {
+    REQUIRE(texels.size() == expected.size());
+    size_t wrong = 0;
+    for (size_t k = 0; k < texels.size(); ++k)
+      if (std::fabs(texels[k] - expected[k]) > halfStep(expected[k]) + relativeTolerance(16.0) * expected[k] + kAbsoluteTolerance)
+        ++wrong;
+    return wrong;
+  };
   GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) {
     baker->record(cmd);
     baker->record(cmd);  // its first barrier waits for the copies that kTransferSource allows in between
   }));
   const std::vector<float> texels = readLayer(baker.value(), 0);
+  CHECK(mismatches(texels) == 0);
   CHECK(texels[size_t(15) * 32] == 1.0f);
+  // Recorded again after that read (its own submit): the table is baked again, whole.
+  GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { baker->record(cmd); }));
+  CHECK(mismatches(readLayer(baker.value(), 0)) == 0);
   const VkDescriptorImageInfo info = baker->descriptorImageInfo();
   CHECK(info.imageLayout == VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
   CHECK(info.imageView == baker->view());
@@ -347,14 +362,27 @@ TEST_CASE("the GLSL Toksvig and LUT functions match the C++ reference", "[specul
   for (int32_t layer = 0; layer < int32_t(exponents.size()); ++layer) {
     for (float r : lengths) {
       for (float t : cosines) {
+        // H turns from case to case, and Na leans away from it by acos(t) towards an azimuth that turns
+        // too: every component of both vectors takes part (a function that read only na.z, or dropped
+        // na.y, would fail).
+        const float polar = 0.37f * float(cases.size() % 7), azimuth = 0.9f * float(cases.size());
+        const float h[3] = {std::sin(polar) * std::cos(2.0f * polar), std::sin(polar) * std::sin(2.0f * polar),
+                            std::cos(polar)};
+        // Two unit vectors perpendicular to h, then the tangent at this azimuth.
+        const float e1Raw[3] = {h[2], 0.0f, -h[0]};  // h x (0, 1, 0), non-zero unless h = +-y (never here)
+        const float e1Length = std::sqrt(e1Raw[0] * e1Raw[0] + e1Raw[2] * e1Raw[2]);
+        const float e1[3] = {e1Raw[0] / e1Length, 0.0f, e1Raw[2] / e1Length};
+        const float e2[3] = {h[1] * e1[2] - h[2] * e1[1], h[2] * e1[0] - h[0] * e1[2], h[0] * e1[1] - h[1] * e1[0]};
+        const float sine = std::sqrt(1.0f - t * t);
         FunctionCase fc{};
-        fc.na[0] = r * std::sqrt(1.0f - t * t);
-        fc.na[2] = r * t;
-        fc.h[2] = 1.0f;
+        for (int k = 0; k < 3; ++k) {
+          fc.h[k] = h[k];
+          fc.na[k] = r * (t * h[k] + sine * (std::cos(azimuth) * e1[k] + std::sin(azimuth) * e2[k]));
+        }
         fc.s = exponents[layer];
         fc.alpha = alphas[cases.size() % 3];
-        fc.nDotH = fc.na[2];
-        fc.nDotN = fc.na[0] * fc.na[0] + fc.na[2] * fc.na[2];
+        fc.nDotH = r * t;
+        fc.nDotN = r * r;
         fc.layer = layer;
         fc.cosine = t;
         cases.push_back(fc);

@@ -69,7 +69,8 @@ TEST_CASE("a standing wave keeps its exact discrete period and amplitude over ma
     desc.courantSquared = 0.4f;
     desc.edges = WaveEdges::all(c.boundary);
     WaveSim sim = createSim(desc);
-    const double k = sim.courantSquared();  // the float the GPU uses, widened
+    REQUIRE(sim.courantSquared() == desc.courantSquared);  // as given, not derived
+    const double k = desc.courantSquared;  // the float the GPU uses, widened
     double a = 0, b = 0;
     std::vector<double> shape(size_t(desc.width) * desc.height);
     for (uint32_t y = 0; y < desc.height; ++y)

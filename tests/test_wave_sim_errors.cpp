@@ -29,9 +29,11 @@ void expectError(const WaveSimDesc& desc, ErrorCode code, std::initializer_list<
   for (const char* fragment : fragments) CHECK(sim.message().find(fragment) != std::string::npos);
 }
 
-void expectError(const Status& status, std::initializer_list<const char*> fragments) {
+void expectError(const Status& status, std::initializer_list<const char*> fragments,
+                 ErrorCode code = ErrorCode::invalidArgument) {
   REQUIRE_FALSE(status.ok());
   INFO(status.message());
+  CHECK(status.code() == code);
   for (const char* fragment : fragments) CHECK(status.message().find(fragment) != std::string::npos);
 }
 
@@ -359,7 +361,8 @@ TEST_CASE("WaveSim rejects bad calls: masks, drops, bodies and states that do no
   image.format = VK_FORMAT_R32_SFLOAT;
   image.width = 32;
   image.height = 20;
-  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.format = 100", "one-byte"});
+  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.format = 100", "one-byte"},
+              ErrorCode::unsupportedFormat);
   image.format = VK_FORMAT_R8_UNORM;
   // Wrong format, usage or size: refused before anything is recorded (the command buffer is null, so a
   // single recorded command would crash).
@@ -582,6 +585,8 @@ TEST_CASE("setPhysics changes speed and damping at run time, validated like crea
   // The new physics is what the GPU runs: it still matches the reference stepped with it.
   GLINT_REQUIRE_OK(sim->setState(test::randomField(32, 32, 7, 0.1f)));
   GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim->recordSteps(cmd, 20); }));
+  desc.waveSpeed = 0.5f;  // the physics it runs now
+  desc.dampingPerSecond = 2.0f;
   reference::WaveReference cpu(test::referenceParameters(sim.value(), desc));
   cpu.setState(test::randomField(32, 32, 7, 0.1f));
   cpu.applyDisturbances();

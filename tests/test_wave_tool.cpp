@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -95,6 +96,7 @@ TEST_CASE("glint-wave matches the CPU reference for every boundary mode", "[.][w
     std::string arguments = "--init '" + kOutput + "wave_init.exr' --steps " + std::to_string(steps) + " --k 0.45 --damping 0.1 --dt 0.02 --boundary " +
                             c.boundary + " --sponge-width 6 --out '" + out + "'";
     if (c.obstacles) arguments += " --obstacles '" + kOutput + "wave_obstacles.png'";
+    std::filesystem::remove(out);  // what is read below must be this run's
     const Run run = runTool(arguments, std::string("wave_") + c.boundary);
     INFO(run.stderrText);
     REQUIRE(run.exitCode == 0);

@@ -79,6 +79,15 @@ reference::WaveParameters referenceParameters(const WaveSim& sim, const WaveSimD
   p.height = desc.height;
   p.courantSquared = sim.courantSquared();
   p.dampingPerStep = sim.dampingPerStep();
+  // k and d come from the WaveSim, so that the reference runs on the very floats the GPU does; they are
+  // held here to the description's own numbers, worked out independently, so a wrong derivation cannot
+  // pass as a match: k as given or (c dt / dx)^2, d = exp(-gamma dt) at the rate the WaveSim steps at.
+  const double dt = 1.0 / sim.stepRate();
+  if (desc.courantSquared != 0.0f)
+    REQUIRE(sim.courantSquared() == desc.courantSquared);
+  else
+    REQUIRE(sim.courantSquared() == Approx(std::pow(desc.waveSpeed * dt / desc.cellSize, 2)).epsilon(1e-6));
+  REQUIRE(sim.dampingPerStep() == Approx(std::exp(-double(desc.dampingPerSecond) * dt)).epsilon(1e-6));
   p.edges = desc.edges;
   p.spongeWidth = desc.spongeWidth;
   p.spongeStrength = desc.spongeStrength;

@@ -25,7 +25,8 @@ std::vector<glm::vec4> readSurface(const WaveSim& sim);
 // A smooth random field (a few low modes) plus cell noise, scaled so that max |h| = amplitude.
 std::vector<float> randomField(uint32_t width, uint32_t height, uint32_t seed, float amplitude, float noise = 0.3f);
 
-// The reference with exactly the parameters the simulation runs with.
+// The reference with exactly the parameters the simulation runs with; requires that its k and d are
+// what `desc` (with any setPhysics since) gives, worked out here.
 reference::WaveParameters referenceParameters(const WaveSim& sim, const WaveSimDesc& desc);
 
 double maxAbsDifference(const std::vector<float>& a, const std::vector<float>& b);
