@@ -190,9 +190,23 @@ if(TARGET glint-bake)
   set(GLINT_MIPS_OUT ${CMAKE_CURRENT_BINARY_DIR}/output/tools)
   set(GLINT_NORMALS ${PROJECT_SOURCE_DIR}/examples/data/normals)
   file(MAKE_DIRECTORY ${GLINT_MIPS_OUT})
-  # glint_mips_bakes(<name> <map> <arguments>...): GPU and CPU bakes of <map>, then their comparison.
+  # glint_mips_bakes(<name> <map> <arguments>...): GPU and CPU bakes of <map>, then their comparison,
+  # and each file's level 0 against the map decoded by check_mips_files itself (with the --green,
+  # --no-renormalize and --exponent among <arguments>).
   function(glint_mips_bakes name map)
     set(test tools.bake_mips.${name})
+    set(green opengl)
+    if(";${ARGN};" MATCHES ";--green;directx;")
+      set(green directx)
+    endif()
+    set(renormalize on)
+    if(";${ARGN};" MATCHES ";--no-renormalize;")
+      set(renormalize off)
+    endif()
+    set(exponent 0)
+    if(";${ARGN};" MATCHES ";--exponent;([^;]+);")
+      set(exponent ${CMAKE_MATCH_1})
+    endif()
     foreach(where gpu cpu)
       set(cpu_flag)
       if(where STREQUAL "cpu")
@@ -208,7 +222,7 @@ if(TARGET glint-bake)
     endforeach()
     add_test(NAME ${test}.gpu_matches_cpu
       COMMAND ${CMAKE_COMMAND} -E chdir ${GLINT_MIPS_OUT} sh -c
-              "$<TARGET_FILE:check_mips_files> ${name}_gpu.exr ${name}_cpu.exr && $<TARGET_FILE:check_mips_files> ${name}_gpu_alpha.exr ${name}_cpu_alpha.exr")
+              "$<TARGET_FILE:check_mips_files> ${name}_gpu.exr ${name}_cpu.exr ${GLINT_NORMALS}/${map} ${green} ${renormalize} ${exponent} && $<TARGET_FILE:check_mips_files> ${name}_gpu_alpha.exr ${name}_cpu_alpha.exr")
     set_tests_properties(${test}.gpu_matches_cpu PROPERTIES LABELS tools
                          FIXTURES_REQUIRED "${test}.gpu;${test}.cpu")
   endfunction()
