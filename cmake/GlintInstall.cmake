@@ -8,7 +8,9 @@ install(TARGETS glint EXPORT glintTargets
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 # glint::io in an export set of its own, which glintConfig.cmake loads only where OpenImageIO is found:
 # an engine that links the core alone never needs OpenImageIO.
+set(GLINT_PACKAGE_HAS_IO OFF)
 if(TARGET glint_io)
+  set(GLINT_PACKAGE_HAS_IO ON)
   install(TARGETS glint_io EXPORT glintIoTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,8 +1,8 @@
 // glint-bench: how fast each part of glint is, beside what a user would otherwise run (a bare stencil
 // shader, the CPU references), on the device at hand. Every figure is the median of several runs after
 // a warm-up; GPU work is timed with GPU timestamps; ratios come from the same run, so that a noisy
-// machine cannot fake them. Prints a table; --json FILE writes the same figures (README "Performance"
-// lists the keys).
+// machine cannot fake them. Prints a table; --json FILE writes the same figures (examples/bench/README.md,
+// "JSON output", lists the keys).
 #include <glint/headless.h>
 #include <glint/reference/specular_lut.h>
 #include <glint/reference/toksvig_mips.h>
@@ -609,7 +609,7 @@ int main(int argc, char** argv) {
     // WaveSim step throughput beside the bare step and the CPU reference. Per run, the three GPU
     // variants run back to back, and each run's ratio is taken before the median.
     std::vector<WaveRow> rows;
-    for (uint32_t size : {128u, 256u, 512u, 1024u, 2048u}) {
+    for (uint32_t size : options.sizes) {
       if (!timeWater) break;
       WaveRow row;
       row.size = size;
@@ -868,7 +868,8 @@ int main(int argc, char** argv) {
       std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "grid", "steps", "bare", "WaveSim",
                   "full", "blocked", "CPU", "Wave/bare", "full/bare", "blk/bare", "ms/step", "growth", "ns/cell", "B/cell");
       std::printf("%6s %6s | %9s %9s %9s %9s %9s | %8s %8s %8s | %9s %9s | %9s | %8s\n", "", "", "Mcell/s", "Mcell/s",
-                  "Mcell/s", "Mcell/s", "Mcell/s", "", "", "", "WaveSim", "vs 128^2", "WaveSim", "WaveSim");
+                  "Mcell/s", "Mcell/s", "Mcell/s", "", "", "", "WaveSim", ("vs " + std::to_string(rows[0].size) + "^2").c_str(),
+                  "WaveSim", "WaveSim");
       for (const WaveRow& row : rows) {
         const double growth = row.waveMsPerStep / rows[0].waveMsPerStep;
         const double cellRatio = double(row.size) * row.size / (double(rows[0].size) * rows[0].size);
@@ -879,7 +880,7 @@ int main(int argc, char** argv) {
                     row.fullRatio, row.blockedRatio, row.waveMsPerStep, growth, cellRatio, row.waveMsPerStep * 1e6 / (double(row.size) * row.size),
                     double(row.waveBytes) / (double(row.size) * row.size));
       }
-      std::printf("  (growth: time per step relative to 128^2 / cell count relative to 128^2)\n");
+      std::printf("  (growth: time per step relative to %u^2 / cell count relative to %u^2)\n", rows[0].size, rows[0].size);
       std::printf("1280 x 720 pond frame, 128 x 128 seed grid, median of %u frames: simulation %.3f ms + publish %.3f ms "
                   "= %.3f ms of %.2f ms (%.2f%%), each stage with one timestamp's cost (the pond asks for "
                   "substepsPerDispatch = %u)\n",

@@ -12,6 +12,11 @@ ParseOutcome parseBenchArguments(const std::vector<std::string>& arguments, Benc
   app.add_option("--runs", o.runs, "timed runs per figure after the warm-up (default 7, --quick 3)")
       ->check(CLI::Range(1u, 1000u));
   app.add_option("--frames", o.frames, "pond frames to time (default 60, --quick 8)")->check(CLI::Range(1u, 100000u));
+  app.add_option("--sizes", o.sizes,
+                 "WaveSim grid sides to time, comma-separated, 16 to 4096 (default 128,256,512,1024,2048; the growth "
+                 "column is against the first)")
+      ->delimiter(',')
+      ->check(CLI::Range(16u, 4096u));
   app.add_flag("--wave-only", o.waveOnly, "time only WaveSim (start-up, steps, the pond frame)");
   app.add_option("--substeps", o.substeps, "WaveSimDesc.substepsPerDispatch of the blocked column, the start-up WaveSim and the pond's simulation in the pond frame and seed figures (default 0: for the blocked column the most its kernel takes, 8 for the strips and 4 for the tiles, which automatic takes on a GPU; WaveSim's automatic choice at start-up; for the pond, 2 on a CPU device and automatic elsewhere)")
       ->check(CLI::Range(0u, 8u));
@@ -32,7 +37,9 @@ ParseOutcome parseBenchArguments(const std::vector<std::string>& arguments, Benc
                "include the layer's cost)");
   app.add_option("--only", o.only, "what to time: all, toksvig (start-up, mip chains and LUT only) or startup")
       ->check(CLI::IsMember({"all", "toksvig", "startup"}));
-  return parseCommandLine(app, arguments, out, err);
+  ParseOutcome outcome = parseCommandLine(app, arguments, out, err);
+  if (outcome.run && o.sizes.empty()) return badArgument("glint-bench", "--sizes: give at least one grid side", err, 2);
+  return outcome;
 }
 
 }  // namespace glint::tools

@@ -17,6 +17,7 @@ struct BenchOptions {
   bool coldShaderCache = false;  // MESA_SHADER_CACHE_DISABLE=true before the device is created
   bool validation = false;
   uint32_t runs = 0, frames = 0;  // 0: the default for the mode
+  std::vector<uint32_t> sizes = {128, 256, 512, 1024, 2048};  // WaveSim grid sides timed; growth is against the first
   uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column, start-up and the pond's
   std::string blockedKernel = "automatic";  // WaveSimDesc::blockedKernel of the blocked column and start-up
   uint32_t startupThreads = 1;    // 2: the start-up objects are created on two threads at once

@@ -90,8 +90,9 @@ set(GLINT_CONSUMER_SANITIZER_SOURCES "")
 if(GLINT_SANITIZE)
   set(GLINT_CONSUMER_SANITIZER_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/keep_libraries_loaded.cpp)
 endif()
+# Into an empty prefix: what an earlier install left there (another build's glint::io, say) must not count.
 add_test(NAME install.package
-  COMMAND ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${GLINT_CONSUMER_DIR}/prefix)
+  COMMAND sh -c "'${CMAKE_COMMAND}' -E rm -rf '${GLINT_CONSUMER_DIR}/prefix' && '${CMAKE_COMMAND}' --install '${PROJECT_BINARY_DIR}' --prefix '${GLINT_CONSUMER_DIR}/prefix'")
 set_tests_properties(install.package PROPERTIES FIXTURES_SETUP glint_installed LABELS consumer)
 # The installed package's glint::io is found with OpenImageIO and asked for by COMPONENTS io; without
 # OpenImageIO (pkg-config finding nothing) the core alone is found, builds and runs, and asking for io
@@ -110,6 +111,8 @@ endfunction()
 set(GLINT_CONSUMER_TESTS consumer.add_subdirectory)
 if(TARGET glint::io)
   glint_add_consumer_test(find_package -DCOMPONENTS=io -DEXPECT_IO=ON)
+  # The README's plain find_package defines glint::io too where OpenImageIO is there (configure only).
+  glint_add_consumer_test(find_package_plain -DEXPECT_IO=ON -DSTEPS=configure)
   glint_add_consumer_test(find_package_io_without_openimageio -DCOMPONENTS=io -DHIDE_OPENIMAGEIO=ON
                           "-DCONFIGURE_ERROR=component io: glint::io needs OpenImageIO")
 else()

@@ -1,6 +1,8 @@
 # Runs glint-bench --quick --validate and checks that it exits 0 (so the validation layer reported
 # nothing) and writes valid JSON with every key that examples/bench/README.md ("JSON output") lists.
-# No timing is asserted: speed is for the benchmark to report, not for tests.
+# No timing is asserted: speed is for the benchmark to report, not for tests. Two grid sizes and two
+# pond frames: the large grids and more frames time the same code longer (they took two thirds of a
+# 40-second smoke run).
 # cmake -DBENCH=<glint-bench> -DOUT=<json file> [-DMODE=startup_cold] -P bench_smoke.cmake
 # MODE=startup_cold: --only startup --cold-shader-cache --startup-threads 2 instead, which writes the head
 # and start-up only, with the objects created on two threads at once.
@@ -8,7 +10,7 @@ file(REMOVE ${OUT})
 if(MODE STREQUAL "startup_cold")
   set(arguments --only startup --cold-shader-cache --startup-threads 2)
 else()
-  set(arguments --quick)
+  set(arguments --quick --sizes 128,256 --frames 2)
 endif()
 execute_process(COMMAND ${BENCH} ${arguments} --validate --json ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
@@ -64,16 +66,22 @@ if(given EQUAL 0 AND NOT blocked EQUAL expected)
                       "(blocked_kernel_used ${kernel})")
 endif()
 string(JSON sizes LENGTH "${json}" wave_step)
-if(NOT sizes EQUAL 5)
-  message(FATAL_ERROR "${OUT}: wave_step has ${sizes} entries, expected 5 (128 to 2048)")
+if(NOT sizes EQUAL 2)
+  message(FATAL_ERROR "${OUT}: wave_step has ${sizes} entries, expected 2 (--sizes 128,256)")
 endif()
 math(EXPR last "${sizes} - 1")
+set(expected_sizes 128 256)
 foreach(i RANGE ${last})
   foreach(key size steps bare_cells_per_s wavesim_cells_per_s wavesim_full_cells_per_s cpu_reference_cells_per_s
               wavesim_over_bare wavesim_full_over_bare wavesim_blocked_cells_per_s wavesim_blocked_over_bare
               wavesim_ms_per_step wavesim_bytes wavesim_bytes_per_cell)
     require_positive(wave_step ${i} ${key})
   endforeach()
+  string(JSON size GET "${json}" wave_step ${i} size)
+  list(GET expected_sizes ${i} want)
+  if(NOT size EQUAL want)
+    message(FATAL_ERROR "${OUT}: wave_step[${i}].size = ${size}, expected ${want} (--sizes 128,256)")
+  endif()
 endforeach()
 foreach(key grid width height frames simulation_ms publish_ms water_ms draw_ms total_ms water_share seed_batch
             seed_ms_per_frame seed_share)

@@ -15,6 +15,7 @@
 
 #include "gpu.h"
 #include "pipelines.h"
+#include "sanitizer_build.h"
 #include "wave_test_support.h"
 
 using namespace glint;
@@ -166,8 +167,11 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit, every boundary
   };
   for (WaveBlockedKernel kernel : {WaveBlockedKernel::registerStrips, WaveBlockedKernel::sharedTiles})
     for (const Setup& setup : setups) compare(setup, 4, kernel);
-  // The strips' eight-level builds (a 9-cell halo), at their largest limit.
-  for (const Setup& setup : setups) compare(setup, 8, WaveBlockedKernel::registerStrips);
+  // The strips' eight-level builds (a 9-cell halo), at their largest limit. The sanitizer build takes
+  // the mixed set-up only: the host code that records them is the four-level builds' (the level count is
+  // a specialization constant), and the default build checks every set-up's GPU results.
+  for (const Setup& setup : setups)
+    if (!test::kSanitizerBuild || std::string(setup.name) == "mixed") compare(setup, 8, WaveBlockedKernel::registerStrips);
 }
 
 TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles, drops, a body and blending", "[wave]") {
@@ -189,8 +193,10 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
     for (uint32_t substeps : {2u, 3u}) compare(setups[3], substeps, kernel);
   }
   compare(setups[1], 2, WaveBlockedKernel::registerStrips);
-  // The eight-level builds: every set-up at 8, and at 5, where the build computes fewer levels than it has.
-  for (const Setup& setup : setups) compare(setup, 8, WaveBlockedKernel::registerStrips);
+  // The eight-level builds: every set-up at 8 (the sanitizer build: the one with everything and every
+  // kind of edge, as above), and at 5, where the build computes fewer levels than it has.
+  for (const Setup& setup : setups)
+    if (!test::kSanitizerBuild || &setup == &setups[3]) compare(setup, 8, WaveBlockedKernel::registerStrips);
   compare(setups[3], 5, WaveBlockedKernel::registerStrips);
 }
 

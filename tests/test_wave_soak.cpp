@@ -18,7 +18,7 @@
 // at most all of it: bound = (drops landed within one damping time, 1 / gamma) * (one drop's volume)
 // / (open cells). With the numbers below (4 pairs per 125-step frame, gamma = 0.5 / s at 60 steps/s:
 // 8 drops within 120 steps, each holding 0.189 over 15,203 open cells) that is 9.9e-5 height units. Runs
-// measured 3.7e-5 at worst over ten checkpoints (README: Reliability checks); a drift of 1e-10 per
+// measured 3.7e-5 at worst over ten checkpoints (.ci/README.md); a drift of 1e-10 per
 // step, a leak of the guard or a volume error in the boat's moves would each break the bound.
 // 1,000 steps per command buffer, up to 8 a dispatch (a 125-step frame is 16 dispatches): on lavapipe
 // the blocked register strips, bit-equal to one step a dispatch in every set-up there

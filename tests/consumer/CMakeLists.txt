@@ -16,7 +16,7 @@ if(DEFINED GLINT_CONSUMER_EXPECT_IO)
   if(GLINT_CONSUMER_EXPECT_IO AND NOT TARGET glint::io)
     message(FATAL_ERROR "glint::io is not defined")
   elseif(NOT GLINT_CONSUMER_EXPECT_IO AND TARGET glint::io)
-    message(FATAL_ERROR "glint::io is defined, though OpenImageIO is not there")
+    message(FATAL_ERROR "glint::io is defined, though it was not expected here")
   endif()
 endif()
 

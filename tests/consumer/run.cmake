@@ -1,11 +1,12 @@
 # cmake -DSOURCE_DIR= -DBINARY_DIR= -DMODE=find_package|add_subdirectory [-DPREFIX=] [-DGLINT_SOURCE_DIR=]
 #       [-DSANITIZER_SOURCES=] [-DSPIRV_CACHE_DIR=] [-DCOMPONENTS=io] [-DEXPECT_IO=ON|OFF]
-#       [-DHIDE_OPENIMAGEIO=ON] [-DCONFIGURE_ERROR=<regex>] -DGENERATOR= -P run.cmake
+#       [-DHIDE_OPENIMAGEIO=ON] [-DCONFIGURE_ERROR=<regex>] [-DSTEPS=configure] -DGENERATOR= -P run.cmake
 # Configures, builds and runs the consumer project; fails on the first step that fails. SANITIZER_SOURCES:
 # what the sanitizer build links into every executable (tests/sanitizers/sanitizers.cmake), empty otherwise.
 # COMPONENTS and EXPECT_IO: see the consumer's CMakeLists.txt. HIDE_OPENIMAGEIO: every step runs with a
 # pkg-config search path that holds nothing, as on a machine without OpenImageIO. CONFIGURE_ERROR: the
-# configure step must fail and print a line that matches; nothing is built then.
+# configure step must fail and print a line that matches; nothing is built then. STEPS=configure: only
+# the configure step (the consumer's CMakeLists.txt checks what find_package defined).
 # The consumer builds Debug: glint's assertions on (the suite's own build is RelWithDebInfo), and about a
 # quarter less compile time than Release for the add_subdirectory build of the library.
 file(REMOVE_RECURSE ${BINARY_DIR})
@@ -29,7 +30,7 @@ endif()
 # must not recompile glint's shaders and sources (and relink itself) on every build.
 set(build_command ${environment} ${CMAKE_COMMAND} --build ${BINARY_DIR} --target consumer)
 set(steps configure build rebuild run)
-if(DEFINED CONFIGURE_ERROR)
+if(DEFINED CONFIGURE_ERROR OR STEPS STREQUAL "configure")
   set(steps configure)
 endif()
 foreach(step IN ITEMS ${steps})
