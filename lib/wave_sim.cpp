@@ -151,6 +151,11 @@ uint32_t footprintCapacity(const WaveSimDesc& desc) {
   return (desc.maxDropsPerFrame + 2 * desc.maxBodies) * reference::maxPeriodicCopies(desc.edges);
 }
 
+// The footprint ring: a frame's capacity in each of the framesInFlight slots (at least one footprint).
+uint64_t footprintRingBytes(const WaveSimDesc& desc) {
+  return uint64_t(std::max(footprintCapacity(desc), 1u)) * sizeof(gpu::WaveFootprintData) * desc.framesInFlight;
+}
+
 Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc& desc) {
   const uint32_t maxSize = context.properties.limits.maxImageDimension2D;
   if (desc.width < 2 || desc.width > maxSize)
@@ -226,8 +231,7 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
                              " needs " + std::to_string(storageImages) +
                              " storage images per stage, the device allows " + std::to_string(storageImageLimit));
   // The footprint ring is bound whole as one storage buffer.
-  const uint64_t footprintBytes = uint64_t(std::max(footprintCapacity(desc), 1u)) *
-                                  sizeof(gpu::WaveFootprintData) * desc.framesInFlight;
+  const uint64_t footprintBytes = footprintRingBytes(desc);
   const uint32_t bufferRange = context.properties.limits.maxStorageBufferRange;
   if (footprintBytes > bufferRange)
     return invalid("WaveSimDesc: maxDropsPerFrame = " + std::to_string(desc.maxDropsPerFrame) +
@@ -512,10 +516,8 @@ Status WaveSim::State::createResources() {
   counterReadback = buffer.value();
   std::memset(counterReadback.mapped, 0, counterReadback.size);
   footprintCapacity = glint::footprintCapacity(desc);
-  const VkDeviceSize footprintBytes =
-      VkDeviceSize(std::max(footprintCapacity, 1u)) * sizeof(gpu::WaveFootprintData) * desc.framesInFlight;
-  buffer = detail::createBuffer(c, footprintBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, detail::MemoryUse::hostVisible,
-                                "WaveSim footprint ring");
+  buffer = detail::createBuffer(c, footprintRingBytes(desc), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                                detail::MemoryUse::hostVisible, "WaveSim footprint ring");
   if (!buffer) return buffer.status();
   footprints = buffer.value();
 

@@ -42,6 +42,11 @@ double halfStep(double v) {
   return std::ldexp(1.0, exponent - 11);
 }
 
+// GPU vs CPU for an R16F value (cpu >= 0): one fp16 step, on top of closeFloat's R32F tolerance.
+bool closeHalf(double gpu, double cpu, double s) {
+  return std::fabs(gpu - cpu) <= halfStep(cpu) + relativeTolerance(s) * cpu + kAbsoluteTolerance;
+}
+
 // Reads layer `layer` of a baked table as floats.
 std::vector<float> readLayer(const SpecularLutBaker& baker, uint32_t layer) {
   const SpecularLutDesc& desc = baker.desc();
@@ -210,8 +215,7 @@ TEST_CASE("the GPU bakes the CPU reference's tables", "[specular_lut][gpu]") {
       double worstRelative = 0;
       for (size_t k = 0; k < cpuTable.size(); ++k) {
         const double cpu = cpuTable[k], gpuValue = gpuTable[k];
-        const bool close = half ? std::fabs(gpuValue - cpu) <= halfStep(cpu) + relativeTolerance(s) * cpu + kAbsoluteTolerance
-                                : closeFloat(gpuValue, cpu, s);
+        const bool close = half ? closeHalf(gpuValue, cpu, s) : closeFloat(gpuValue, cpu, s);
         if (!close) ++mismatches;
         if (!half && cpu > 1e-30) worstRelative = std::max(worstRelative, std::fabs(gpuValue - cpu) / cpu);
       }
@@ -225,8 +229,7 @@ TEST_CASE("the GPU bakes the CPU reference's tables", "[specular_lut][gpu]") {
         for (uint32_t i = 0; i < width; ++i) {
           const double expected = std::pow(double(i) / double(width - 1), double(s));
           const double value = gpuTable[size_t(height - 1) * width + i];
-          if (half ? std::fabs(value - expected) > halfStep(expected) + relativeTolerance(s) * expected + kAbsoluteTolerance
-                   : !closeFloat(value, expected, s))
+          if (half ? !closeHalf(value, expected, s) : !closeFloat(value, expected, s))
             ++offDiagonal;
         }
         CHECK(offDiagonal == 0);
@@ -247,7 +250,7 @@ TEST_CASE("a baker records again after its table was read, and hands it out as a
     REQUIRE(texels.size() == expected.size());
     size_t wrong = 0;
     for (size_t k = 0; k < texels.size(); ++k)
-      if (std::fabs(texels[k] - expected[k]) > halfStep(expected[k]) + relativeTolerance(16.0) * expected[k] + kAbsoluteTolerance)
+      if (!closeHalf(texels[k], expected[k], 16.0))
         ++wrong;
     return wrong;
   };
