@@ -1,8 +1,8 @@
 # glint_embed_shaders(TARGET <name> NAMESPACE <c++ namespace> SOURCES <glsl files...>)
 #
 # Compiles each GLSL file to SPIR-V for Vulkan 1.3 with glslangValidator, optimizes it with spirv-opt
-# -O, checks it with spirv-val and turns it into a header <stem>_<stage>.spv.h holding
-# `inline constexpr uint32_t <stem>_<stage>[]`. glslang's SPIR-V is unoptimized (every function call,
+# (`-O`'s passes and three more, cmake/OptimizeSpirv.cmake), checks it with spirv-val and turns it
+# into a header <stem>_<stage>.spv.h holding `inline constexpr uint32_t <stem>_<stage>[]`. glslang's SPIR-V is unoptimized (every function call,
 # local variable and temporary as written), and a driver that compiles at pipeline creation pays for it
 # there: spirv-opt halved lavapipe's vkCreateComputePipelines for the Toksvig single-pass shader
 # (examples/bench/README.md). spirv-opt does no unsafe floating-point rewrites; the driver may still
