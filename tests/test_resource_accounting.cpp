@@ -5,11 +5,13 @@
 //   list.push_back({"WaveSim", kCycles, [](HeadlessDevice& device) {
 //     return WaveSim::create(device.context(), smallDesc()).status();   // the temporary dies here
 //   }});
-// and both thousand-cycle tests (with validation, and for process memory) run it. Its Vulkan objects are counted by the ledger
-// as long as their types are in GLINT_LEDGER_OBJECTS (resource_ledger.h).
+// and both cycle tests (a hundred cycles with validation, a thousand for process memory) run it. Its
+// Vulkan objects are counted by the ledger as long as their types are in GLINT_LEDGER_OBJECTS
+// (resource_ledger.h).
 #include <glint/context.h>
 #include <glint/headless.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -34,12 +36,13 @@ namespace {
 constexpr uint32_t kScale = test::kSanitizerBuild ? 10 : 1;
 constexpr uint32_t scaled(uint32_t cycles) { return cycles / kScale > 10 ? cycles / kScale : 10; }
 constexpr uint32_t kCycles = scaled(1000);
-// glint's objects that compile several pipelines are slower to cycle; where a thousand would take
-// minutes, the run with validation (which checks that nothing is left for the layer to report) is
-// shorter, and the thousand run on the device without it, where the process memory is measured. The
-// Toksvig single-pass pipeline alone takes about 0.3 s to create on lavapipe (README: Performance), so
-// that one variant runs kSlowCycles both ways; the per-level variant shares every other resource.
-constexpr uint32_t kValidatedWaveSimCycles = scaled(100);
+// The run with validation checks that nothing is left for the layer or the ledger to report, which a
+// leak of one object or one byte a cycle fails at any count; the layer multiplies the cost of every
+// create, so it runs a hundred cycles of each type (the thousand WaveSim cycles alone took minutes).
+// The thousand run on the device without it, where the process memory is measured. The Toksvig
+// single-pass pipeline alone takes about 0.3 s to create on lavapipe (README: Performance), so that
+// one variant runs kSlowCycles both ways; the per-level variant shares every other resource.
+constexpr uint32_t kValidatedCycles = scaled(100);
 constexpr uint32_t kSlowCycles = scaled(20);
 // Over the 900 measured cycles (225 for the transfers): a leak of 300 bytes per cycle (1.2 KiB for the
 // transfers) exceeds the heap bound; lavapipe itself keeps about 25 bytes per shader module. Resident memory is looser: memory freed by the driver's threads
@@ -94,9 +97,6 @@ struct ObjectCycle {
   const char* name;
   uint32_t cycles;
   std::function<Status(HeadlessDevice&)> run;
-  // On the test device, with the validation layer (which multiplies the cost of every create): 0 means
-  // `cycles`.
-  uint32_t validatedCycles = 0;
 };
 
 std::vector<ObjectCycle> objectCycles() {
@@ -148,8 +148,7 @@ std::vector<ObjectCycle> objectCycles() {
                     return device.readImage(region).status();
                   }});
   list.push_back({"WaveSim (blend image, bodies, obstacle upload ring)", kCycles,
-                  [](HeadlessDevice& device) { return test::createAndDestroyWaveSim(device.context()); },
-                  kValidatedWaveSimCycles});
+                  [](HeadlessDevice& device) { return test::createAndDestroyWaveSim(device.context()); }});
   for (MipPath path : {MipPath::singlePass, MipPath::perLevel})
     list.push_back({path == MipPath::singlePass ? "ToksvigMipGenerator (single pass, every chain)"
                                                 : "ToksvigMipGenerator (per level, every chain)",
@@ -164,13 +163,14 @@ std::vector<ObjectCycle> objectCycles() {
 
 }  // namespace
 
-TEST_CASE("each object type created and destroyed a thousand times leaves nothing behind", "[resources]") {
+TEST_CASE("each object type created and destroyed a hundred times with validation leaves nothing behind",
+          "[resources]") {
   // On the test device: validation on, so every cycle is also checked by the layer.
   test::GpuTest gpu;
   for (const ObjectCycle& cycle : objectCycles()) {
     INFO(cycle.name);
     const auto start = std::chrono::steady_clock::now();
-    const uint32_t cycles = cycle.validatedCycles > 0 ? cycle.validatedCycles : cycle.cycles;
+    const uint32_t cycles = std::min(cycle.cycles, kValidatedCycles);
     test::expectFlatResources(test::device(), cycles, std::nullopt, [&] { return cycle.run(test::device()); });
     std::printf("%s: %u cycles with validation in %.1f s\n", cycle.name, cycles,
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
