@@ -140,7 +140,7 @@ struct SpecularLutBakeConstants {
 
 // ---- the GLSL Toksvig and LUT functions under test (tests/test_specular_lut.cpp) ----
 GLINT_CONST uint kToksvigFunctionsGroupSize = 64;
-GLINT_CONST uint kToksvigFunctionsOutputs = 16;  // floats per case
+GLINT_CONST uint kToksvigFunctionsOutputs = 19;  // floats per case
 struct ToksvigFunctionsConstants {
   uint count;
 };

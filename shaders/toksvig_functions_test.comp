@@ -47,4 +47,8 @@ void main() {
   results[o + 13] = back.x;
   results[o + 14] = back.y;
   results[o + 15] = toksvigLengthFromMip(vec4(c.na, 0.1 * c.alpha));
+  vec3 mipNormal = toksvigNormalFromMip(vec4(c.na, 0.1 * c.alpha));
+  results[o + 16] = mipNormal.x;
+  results[o + 17] = mipNormal.y;
+  results[o + 18] = mipNormal.z;
 }

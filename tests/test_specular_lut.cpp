@@ -485,6 +485,7 @@ TEST_CASE("the GLSL Toksvig and LUT functions match the C++ reference", "[specul
     const reference::LutCosineAndLength back = reference::warpedCosineAndLength(ab.a, ab.b, fc.s);
     const float nDotHVector = fc.na[0] * fc.h[0] + fc.na[1] * fc.h[1] + fc.na[2] * fc.h[2];
     const float lengthVector = std::sqrt(fc.na[0] * fc.na[0] + fc.na[1] * fc.na[1] + fc.na[2] * fc.na[2]);
+    const toksvig::MipNormal mipNormal = toksvig::normalFromMip(fc.na[0], fc.na[1], fc.na[2], 0.1f * fc.alpha);
     const Expected expected[] = {
         {"toksvigVariance", toksvig::variance(r), 0},
         {"toksvigFactor", toksvig::factor(r, fc.s), 0},
@@ -507,6 +508,9 @@ TEST_CASE("the GLSL Toksvig and LUT functions match the C++ reference", "[specul
         {"toksvigLutWarpedCosineAndLength.length", back.length, coordinateSlack},
         // A = 0.1 alpha: 0.005, 0.03 or 0.09, shorter or longer than the case's |Na| as the lengths run.
         {"toksvigLengthFromMip", toksvig::lengthFromMip(fc.na[0], fc.na[1], fc.na[2], 0.1f * fc.alpha), 0},
+        {"toksvigNormalFromMip.x", mipNormal.x, 0},
+        {"toksvigNormalFromMip.y", mipNormal.y, 0},
+        {"toksvigNormalFromMip.z", mipNormal.z, 0},
     };
     static_assert(std::size(expected) == gpu::kToksvigFunctionsOutputs);
     for (uint32_t k = 0; k < gpu::kToksvigFunctionsOutputs; ++k) {

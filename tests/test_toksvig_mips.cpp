@@ -341,8 +341,12 @@ TEST_CASE("a constant map keeps |Na| = 1 and ft = 1; opposite normals give 0 wit
     for (size_t level = 0; level < normals.size(); ++level)
       for (uint32_t i = 0; i < normals[level].width * normals[level].height; ++i) {
         INFO("level " << level);
-        CHECK(std::abs(normals[level].texels[i * 4 + 3]) <= test::kLength);  // 1 - |Na|
-        CHECK(normals[level].texels[i * 4 + 0] == Approx(0.48f).epsilon(test::kRelative));
+        const float* texel = &normals[level].texels[i * 4];
+        CHECK(std::abs(texel[3]) <= test::kLength);  // 1 - |Na|
+        CHECK(texel[0] == Approx(0.48f).epsilon(test::kRelative));
+        // What a shader takes from the stored texel: fp16's rounding of x, y, z must not shorten r
+        // (lavapipe rounds toward zero: the rounded length of this normal is 0.99953, ft 0.34 at 4096).
+        CHECK(toksvig::lengthFromMip(texel[0], texel[1], texel[2], texel[3]) >= 1.0f - test::kLength);
         CHECK(factor[level].texels[i * 2] >= 1.0f - 4096.0f * test::kLength);
         CHECK(alpha[level].texels[i] == Approx(0.1f).epsilon(test::kRelative));
       }

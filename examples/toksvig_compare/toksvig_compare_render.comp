@@ -115,9 +115,10 @@ void main() {
     if (panel == 0) {
       spec = pow(max(dot(normalize(na), h), 0.0), s);
     } else {
-      // Filtering blends the texels' shortening (alpha) and the spread between them (length of rgb).
-      float r = toksvigLengthFromMip(texel);
-      float nDotH = dot(na, h) * r / max(length(na), 1e-8);
+      // Filtering blends the texels' shortening (alpha) and the spread between them (length of rgb);
+      // Na at its length r: r = |Na| and Na.H as the LUT and the analytic form expect them.
+      vec3 naAtR = toWorld(toksvigNormalFromMip(texel));
+      float r = length(naAtR), nDotH = dot(naAtR, h);
       spec = panel == 1 ? toksvigSpecularLutWarped(lut, pc.lutLayer, nDotH, r * r, s) : toksvigSpecular(nDotH, r, s);
     }
     color = shade(spec);

@@ -2,8 +2,9 @@
 //
 // These plain functions are the single C++ statement of the math. shaders/include/glint/toksvig.glsl
 // states the same math in GLSL, each function named with a toksvig prefix (variance is toksvigVariance,
-// ggxAlpha is toksvigGgxAlpha, ...) and with one more overload, toksvigSpecular(Na, H, s) from the
-// vectors; clampLength, specularFromDots and blinnPhongNormalization are C++ only.
+// ggxAlpha is toksvigGgxAlpha, normalFromMip is toksvigNormalFromMip, ...) and with one more overload,
+// toksvigSpecular(Na, H, s) from the vectors; clampLength, specularFromDots and blinnPhongNormalization
+// are C++ only.
 // tests/test_specular_lut.cpp holds each GLSL function to its C++ counterpart on the GPU.
 //
 // Conventions:
@@ -31,8 +32,24 @@ inline float clampLength(float r) { return std::clamp(r, 0.0f, 1.0f); }
 // r = |Na| of a texel fetched from ToksvigMipGenerator::normalMips(), (x, y, z, a) with a = 1 - |Na|:
 // 1 - a carries the shortening within each texel at full precision, and the length of (x, y, z) the
 // spread between the texels a bilinear or trilinear fetch blends (it averages a); the shorter wins.
+// fp16 storage shortens each of x, y, z by up to 2^-10 of itself (toward zero, which Vulkan allows), so
+// the length is divided by 1 - 2^-10 (times 1.000977517) first: on one texel r is then 1 - a, where the
+// rounded length alone would lower ft by a quarter at s = 1024.
 inline float lengthFromMip(float x, float y, float z, float a) {
-  return std::min(1.0f - a, std::sqrt(x * x + y * y + z * z));
+  return std::min(1.0f - a, std::sqrt(x * x + y * y + z * z) * 1.000977517f);
+}
+
+// Na of a normalMips() texel at the length lengthFromMip gives it: the stored direction scaled to r, so
+// that Na.H / r is the stored direction's cosine (the stored length, short by up to 2^-10, would lower
+// it and the highlight by about s ft 2^-10 of itself). (0, 0, 0) where the stored vector is.
+struct MipNormal {
+  float x = 0.0f, y = 0.0f, z = 0.0f;
+};
+inline MipNormal normalFromMip(float x, float y, float z, float a) {
+  const float stored = std::sqrt(x * x + y * y + z * z);
+  if (!(stored > 0.0f)) return {};
+  const float scale = lengthFromMip(x, y, z, a) / stored;
+  return {x * scale, y * scale, z * scale};
 }
 
 // sigma2 = (1 - r) / r; +infinity at r = 0.

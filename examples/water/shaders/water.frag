@@ -35,9 +35,8 @@ void main() {
   float lobe;
   if (u.caustics.w > 0.5) {
     vec4 texel = texture(normalMips, surfaceUv);                // trilinear over the chain
-    vec3 na = vec3(texel.r, texel.b, texel.g);                  // tangent space back to world (y up)
-    float r = toksvigLengthFromMip(texel);                      // shortening within and between texels
-    lobe = toksvigSpecular(dot(na, h), r, s);
+    vec3 na = toksvigNormalFromMip(texel).rbg;                  // at |Na| = r; tangent space to world (y up)
+    lobe = toksvigSpecular(na, h, s);                           // r = length(na)
   } else {
     lobe = pow(max(dot(n, h), 0.0), s);
   }

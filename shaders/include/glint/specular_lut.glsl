@@ -2,7 +2,8 @@
 // (glint/specular_lut.h). Both layouts and their conventions are stated in glint/reference/specular_lut.h,
 // whose CPU reference these functions match (a GPU test holds them together):
 // - x = nDotH = dot(Na, H) and y = nDotN = dot(Na, Na) of the unnormalized averaged normal Na (from a
-//   normalMips() texel: nDotN = r * r with r = toksvigLengthFromMip(texel) of glint/toksvig.glsl);
+//   normalMips() texel, Na = toksvigNormalFromMip(texel) of glint/toksvig.glsl: nDotN = r * r with
+//   r = toksvigLengthFromMip(texel));
 // - the table is a sampler2DArray (one layer per exponent, in SpecularLutDesc::exponents order) with
 //   SpecularLutBaker's sampler: bilinear, clamp to edge, no mips;
 // - texel centres sit on the end points of each axis, so table coordinates ab in [0, 1]^2 sample at

@@ -17,8 +17,20 @@ float toksvigFactor(float r, float s) {
 }
 
 // r = |Na| of a (filtered) normalMips() texel (Na.xyz, 1 - |Na|): 1 - a holds the shortening within each
-// texel to fp16's precision, length(rgb) the spread between the texels the fetch blended.
-float toksvigLengthFromMip(vec4 texel) { return min(1.0 - texel.a, length(texel.rgb)); }
+// texel to fp16's precision, length(rgb) the spread between the texels the fetch blended. fp16 storage
+// shortens each of x, y, z by up to 2^-10 of itself (rounding toward zero, which Vulkan allows and
+// lavapipe does), so length(rgb) counts only once divided by 1 - 2^-10: on one texel r is then 1 - a,
+// where the rounded length alone would cost ft a quarter of itself at s = 1024.
+float toksvigLengthFromMip(vec4 texel) { return min(1.0 - texel.a, length(texel.rgb) * 1.000977517); }
+
+// Na of a (filtered) normalMips() texel at that length r: the stored direction, scaled to r. Its dot
+// products (Na.H, Na.Na) are then the ones the formulas below and glint/specular_lut.glsl expect; the
+// stored vector's own, short by up to 2^-10, would lower the cosine Na.H / r and with it the highlight
+// by about s ft 2^-10 of itself. (0, 0, 0) where the stored vector is.
+vec3 toksvigNormalFromMip(vec4 texel) {
+  float stored = length(texel.rgb);
+  return stored > 0.0 ? texel.rgb * (toksvigLengthFromMip(texel) / stored) : vec3(0.0);
+}
 
 // The same highlight from the cosine t = Na.H / r, already divided (clamped to [0, 1]).
 float toksvigSpecularFromCosine(float cosine, float r, float s) {
@@ -35,7 +47,8 @@ float toksvigSpecular(float nDotH, float r, float s) {
   return toksvigSpecularFromCosine(max(nDotH, 0.0) / r, r, s);
 }
 
-// From the vectors, with r = length(na): na is the filtered (unnormalized) normal, h the half vector.
+// From the vectors, with r = length(na): na is the filtered (unnormalized) normal in full precision, h the
+// half vector. For a normalMips() texel take r from toksvigLengthFromMip and use the (Na.H, r) form.
 float toksvigSpecular(vec3 na, vec3 h, float s) { return toksvigSpecular(dot(na, h), length(na), s); }
 
 float toksvigExponentFromAlpha(float alpha) { return 2.0 / max(alpha * alpha, 1e-8) - 2.0; }
