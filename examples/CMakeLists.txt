@@ -5,6 +5,7 @@ find_package(CLI11 CONFIG REQUIRED)
 # translation unit (a unity build), so that the header-only CLI11 is compiled once, not once per tool.
 add_library(glint_tool_options STATIC
   tool_cli.cpp
+  tool_output.cpp
   glint_bake_options.cpp
   glint_bench_options.cpp
   glint_info_options.cpp

@@ -26,6 +26,7 @@
 
 #include "bake_commands.h"
 #include "bake_timestamps.h"
+#include "tool_output.h"
 
 namespace {
 
@@ -83,12 +84,12 @@ RoughnessUnit roughnessUnit(const MipsOptions& options) {
   return options.roughnessUnit == "alpha" ? RoughnessUnit::alpha : RoughnessUnit::perceptual;
 }
 
-Chains bakeOnCpu(const MipsOptions& options, const io::NormalMapFile& map, const NormalDecoding& decoding,
-                 const std::vector<float>& roughness) {
+// Every chain the options ask for, by the CPU reference: what the GPU generator records for them.
+Chains referenceChains(const MipsOptions& options, const io::NormalMapFile& map, const NormalDecoding& decoding,
+                       const std::vector<float>& roughness) {
   Chains chains;
   chains.where = "the CPU reference";
   chains.normals = orFail(reference::toksvigMipChain(map.pixels(), decoding));
-  progress(options, std::to_string(chains.normals.size()) + " levels baked on " + chains.where);
   if (options.exponent > 0.0f) chains.factor = reference::toksvigFactorMaps(chains.normals, options.exponent);
   if (!roughness.empty()) {
     const auto alphaSquared = reference::boxMipChain(map.width, map.height, 1,
@@ -97,6 +98,13 @@ Chains bakeOnCpu(const MipsOptions& options, const io::NormalMapFile& map, const
   } else if (!options.roughnessOutput.empty()) {
     chains.alpha = reference::ggxAlphaMaps(chains.normals, options.baseRoughness);
   }
+  return chains;
+}
+
+Chains bakeOnCpu(const MipsOptions& options, const io::NormalMapFile& map, const NormalDecoding& decoding,
+                 const std::vector<float>& roughness) {
+  Chains chains = referenceChains(options, map, decoding, roughness);
+  progress(options, std::to_string(chains.normals.size()) + " levels baked on " + chains.where);
   return chains;
 }
 
@@ -119,7 +127,7 @@ std::vector<reference::MipLevel> readChain(HeadlessDevice& device, const MipChai
 // GPU timestamps around `runs` records of the chain (the texels uploaded once before), and the CPU
 // reference on the same input, medians printed side by side.
 void timeChain(const MipsOptions& options, HeadlessDevice& device, ToksvigMipGenerator& generator,
-               const io::NormalMapFile& map, const NormalDecoding& decoding) {
+               const io::NormalMapFile& map, const NormalDecoding& decoding, const std::vector<float>& roughness) {
   const bake::Timestamps timestamps(device, 2);
   if (!timestamps.available()) throw Failure{"--time: " + timestamps.whyUnavailable()};
 
@@ -140,17 +148,13 @@ void timeChain(const MipsOptions& options, HeadlessDevice& device, ToksvigMipGen
     if (ms < 0) throw Failure{"--time: vkGetQueryPoolResults failed"};
     gpuMs.push_back(ms);
     const auto start = std::chrono::steady_clock::now();
-    orFail(reference::toksvigMipChain(map.pixels(), decoding));
+    referenceChains(options, map, decoding, roughness);  // the same chains as the generator's record
     cpuMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    return v[v.size() / 2];
-  };
   const char* threads = std::getenv("LP_NUM_THREADS");
   std::printf("glint-bake mips: chain of %u x %u %s, median of %u runs: GPU %.2f ms (%s%s%s), CPU reference %.2f ms\n",
-              map.width, map.height, toString(map.encoding), options.timeRuns, median(gpuMs), device.deviceName().c_str(),
-              threads != nullptr ? ", LP_NUM_THREADS=" : "", threads != nullptr ? threads : "", median(cpuMs));
+              map.width, map.height, toString(map.encoding), options.timeRuns, tools::median(gpuMs), device.deviceName().c_str(),
+              threads != nullptr ? ", LP_NUM_THREADS=" : "", threads != nullptr ? threads : "", tools::median(cpuMs));
 }
 
 Chains bakeOnGpu(const MipsOptions& options, const io::NormalMapFile& map, const NormalDecoding& decoding,
@@ -192,7 +196,7 @@ Chains bakeOnGpu(const MipsOptions& options, const io::NormalMapFile& map, const
   if (options.exponent > 0.0f) chains.factor = readChain(device, generator.toksvigFactorMips(), 2);
   if (desc.roughness != RoughnessSource::none) chains.alpha = readChain(device, generator.ggxAlphaMips(), 1);
   progress(options, std::to_string(chains.normals.size()) + " levels baked on " + chains.where);
-  if (options.timeRuns > 0) timeChain(options, device, generator, map, decoding);
+  if (options.timeRuns > 0) timeChain(options, device, generator, map, decoding, roughness);
   if (const uint32_t messages = device.validationMessageCount(); messages > 0)
     throw Failure{std::to_string(messages) + " validation message(s), the last: " + device.lastValidationMessage()};
   return chains;

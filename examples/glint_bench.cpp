@@ -14,6 +14,7 @@
 #include <glint_shaders/bench_bare_step_comp.spv.h>
 
 #include "glint_bench_options.h"
+#include "tool_output.h"
 
 #include <algorithm>
 #include <atomic>
@@ -38,15 +39,11 @@
 
 namespace {
 
+using glint::tools::appendf;
+using glint::tools::jsonString;
+using glint::tools::median;
 using pond::check;
 using Clock = std::chrono::steady_clock;
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  const size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 double secondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
@@ -401,16 +398,6 @@ glint::SpecularLutDesc benchLutDesc() {
   return desc;
 }
 
-std::string jsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -572,23 +559,22 @@ int main(int argc, char** argv) {
                                          : glint::kWaveMaxSubstepsPerDispatch;
 
     // The JSON file's head and its last object, start-up: shared by a full run and --only startup.
-    auto openJson = [&]() -> std::FILE* {
-      std::FILE* file = std::fopen(jsonPath.c_str(), "w");
-      if (!file) throw std::runtime_error("cannot write '" + jsonPath + "'");
-      std::fprintf(file, "{\n  \"device\": %s,\n  \"driver\": %s,\n  \"lp_num_threads\": %s,\n  \"runs\": %u,\n  \"quick\": %s,\n",
+    auto openJson = [&]() -> std::string {
+      std::string file;
+      appendf(file, "{\n  \"device\": %s,\n  \"driver\": %s,\n  \"lp_num_threads\": %s,\n  \"runs\": %u,\n  \"quick\": %s,\n",
                    jsonString(gpu.deviceName()).c_str(), jsonString(gpu.driverInfo()).c_str(), jsonString(threads).c_str(),
                    runs, quick ? "true" : "false");
-      std::fprintf(file, "  \"mesa_shader_cache_disable\": %s,\n  \"glibc_tunables\": %s,\n", jsonString(shaderCacheDisable).c_str(),
+      appendf(file, "  \"mesa_shader_cache_disable\": %s,\n  \"glibc_tunables\": %s,\n", jsonString(shaderCacheDisable).c_str(),
                    jsonString(glibcTunables).c_str());
-      std::fprintf(file,
+      appendf(file,
                    "  \"substeps_per_dispatch\": %u,\n  \"blocked_kernel\": %s,\n  \"substeps_per_dispatch_used\": %u,\n"
                    "  \"blocked_kernel_used\": %s,\n  \"blocked_substeps_per_dispatch\": %u,\n",
                    substeps, jsonString(options.blockedKernel).c_str(), startup.substepsUsed,
                    jsonString(startup.blockedKernelName()).c_str(), blockedSubsteps);
       return file;
     };
-    auto closeJsonWithStartup = [&](std::FILE* file) {
-      std::fprintf(file,
+    auto closeJsonWithStartup = [&](std::string file) {
+      appendf(file,
                    "  \"startup\": {\"threads\": %u, \"context_ms\": %.6g, \"wavesim_ms\": %.6g, \"toksvig_mips_ms\": %.6g, "
                    "\"specular_lut_ms\": %.6g, \"objects_ms\": %.6g, \"total_ms\": %.6g, \"pipelines\": %u, \"pipelines_ms\": %.6g, \"first_use_ms\": %.6g, "
                    "\"wavesim_128_bytes\": %llu, \"toksvig_mips_256_bytes\": %llu, \"specular_lut_bytes\": %llu}\n}\n",
@@ -596,7 +582,8 @@ int main(int argc, char** argv) {
                    startup.objectsMs, startup.totalMs(), startup.pipelines, startup.pipelineMs, startup.firstUseMs,
                    (unsigned long long)startup.waveSimBytes,
                    (unsigned long long)startup.toksvigBytes, (unsigned long long)startup.specularBytes);
-      if (std::fclose(file) != 0) throw std::runtime_error("cannot write '" + jsonPath + "'");
+      if (const std::string problem = glint::tools::writeTextFile(jsonPath, file); !problem.empty())
+        throw std::runtime_error(problem);
       std::printf("wrote %s\n", jsonPath.c_str());
     };
     if (only == "startup") {
@@ -724,6 +711,7 @@ int main(int argc, char** argv) {
         }
       };
       const float frameSeconds = 1.0f / 60.0f;
+      const pond::IdleOnExit idle(vkDevice);  // an exception below leaves frames in flight
       for (uint32_t frame = 0; frame < frames + warmup; ++frame) {
         const uint32_t index = frame % kFramesInFlight;
         pond::FrameSlot& slot = slots[index];
@@ -902,13 +890,13 @@ int main(int argc, char** argv) {
 
     checkValidation();
     if (!jsonPath.empty()) {
-      std::FILE* file = openJson();
-      std::fprintf(file, "  \"timestamp_overhead_ms\": %.6g,\n", timestampOverheadMs);
+      std::string file = openJson();
+      appendf(file, "  \"timestamp_overhead_ms\": %.6g,\n", timestampOverheadMs);
       if (timeWater) {
-        std::fprintf(file, "  \"wave_step\": [\n");
+        appendf(file, "  \"wave_step\": [\n");
         for (size_t i = 0; i < rows.size(); ++i) {
           const WaveRow& row = rows[i];
-          std::fprintf(file,
+          appendf(file,
                        "    {\"size\": %u, \"steps\": %u, \"bare_cells_per_s\": %.6g, \"wavesim_cells_per_s\": %.6g, "
                        "\"wavesim_full_cells_per_s\": %.6g, \"cpu_reference_cells_per_s\": %.6g, \"wavesim_over_bare\": %.4f, "
                        "\"wavesim_full_over_bare\": %.4f, \"wavesim_blocked_cells_per_s\": %.6g, \"wavesim_blocked_over_bare\": %.4f, "
@@ -920,8 +908,8 @@ int main(int argc, char** argv) {
                        row.waveMsPerStep, (unsigned long long)row.waveBytes,
                        double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
         }
-        std::fprintf(file, "  ],\n");
-        std::fprintf(file,
+        appendf(file, "  ],\n");
+        appendf(file,
                      "  \"frame\": {\"grid\": 128, \"width\": 1280, \"height\": 720, \"frames\": %u, \"simulation_ms\": %.6g, "
                      "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g, "
                      "\"seed_batch\": %u, \"seed_ms_per_frame\": %.6g, \"seed_share\": %.6g, "
@@ -930,22 +918,22 @@ int main(int argc, char** argv) {
                      seedShare, pondSubsteps);
       }
       if (!waveOnly) {
-        std::fprintf(file,
+        appendf(file,
                      "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g, "
                      "\"create_ms\": %.6g, \"bytes\": %llu},\n",
                      toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
-        std::fprintf(file, "  \"toksvig_variants\": [\n");
+        appendf(file, "  \"toksvig_variants\": [\n");
         for (size_t i = 0; i < toksvigVariants.size(); ++i) {
           const ToksvigVariant& v = toksvigVariants[i];
-          std::fprintf(file, "    {\"path\": %s, \"block_side\": %u, \"gpu_ms\": %.6g, \"pipeline_ms\": %.6g}%s\n",
+          appendf(file, "    {\"path\": %s, \"block_side\": %u, \"gpu_ms\": %.6g, \"pipeline_ms\": %.6g}%s\n",
                        v.path == glint::MipPath::singlePass ? "\"singlePass\"" : "\"perLevel\"", v.blockSide, v.gpuMs,
                        v.pipelineMs, i + 1 < toksvigVariants.size() ? "," : "");
         }
-        std::fprintf(file, "  ],\n");
-        std::fprintf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
+        appendf(file, "  ],\n");
+        appendf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
                      lutGpuMs, lutCpuMs);
       }
-      closeJsonWithStartup(file);
+      closeJsonWithStartup(std::move(file));
     }
     return 0;
   } catch (const std::exception& error) {

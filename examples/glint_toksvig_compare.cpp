@@ -24,6 +24,7 @@
 #include <glint/toksvig_mip_generator.h>
 
 #include "glint_toksvig_compare_options.h"
+#include "tool_output.h"
 #include <glint_shaders/toksvig_compare_render_comp.spv.h>
 #include <water/gpu_objects.h>
 
@@ -32,8 +33,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
+#include <exception>
 #include <iostream>
+#include <new>
 #include <random>
 #include <string>
 #include <vector>
@@ -151,12 +153,18 @@ void imageBarrier(VkCommandBuffer cmd, VkImage image, const glint::ImageState& f
 }
 
 // The before/after image (read the shader's header): four panels, written as one PNG. Prints each panel's
-// RMSE against the ground-truth panel (8-bit values) over the pixels that show the plane's far half.
+// RMSE against the ground-truth panel (the luma of the 8-bit values, every pixel of the panel).
 void renderImage(const Options& options, glint::HeadlessDevice& device, glint::ToksvigMipGenerator& generator,
                  const glint::SpecularLutBaker& lut, uint32_t lutLayer) {
   const VkDevice vkDevice = device.device();
   pond::GpuObjects objects(device.physicalDevice(), vkDevice);
   const uint32_t width = 4 * options.panelWidth, height = options.panelHeight;
+  VkPhysicalDeviceProperties properties;
+  vkGetPhysicalDeviceProperties(device.physicalDevice(), &properties);
+  if (width > properties.limits.maxImageDimension2D || height > properties.limits.maxImageDimension2D)
+    fail("--panel-width " + std::to_string(options.panelWidth) + ", --panel-height " + std::to_string(height) +
+         ": the image would be " + std::to_string(width) + " x " + std::to_string(height) + ", beyond the device's " +
+         "maxImageDimension2D of " + std::to_string(properties.limits.maxImageDimension2D));
   pond::GpuImage target = objects.createImage(VK_FORMAT_R8G8B8A8_UNORM, {width, height},
                                               VK_IMAGE_USAGE_STORAGE_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
   VkSamplerCreateInfo samplerInfo{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
@@ -506,22 +514,21 @@ int run(const Options& options) {
                 worst->level, worst->s);
 
   if (!options.json.empty()) {
-    std::ofstream out(options.json);
-    if (!out) fail("--json " + options.json + ": cannot write");
-    out << "{\n  \"map\": \"" << name << "\",\n  \"width\": " << width << ",\n  \"height\": " << height
-        << ",\n  \"half_vectors\": " << hs.size() << ",\n  \"rows\": [\n";
+    std::string out;
+    glint::tools::appendf(out, "{\n  \"map\": %s,\n  \"width\": %u,\n  \"height\": %u,\n  \"half_vectors\": %zu,\n  \"rows\": [\n",
+                          glint::tools::jsonString(name).c_str(), width, height, hs.size());
     for (size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
-      char line[512];
-      std::snprintf(line, sizeof line,
+      glint::tools::appendf(out,
                     "    {\"level\": %u, \"exponent\": %g, \"naive\": %.7g, \"analytic_f64\": %.7g, \"library\": %.7g, "
                     "\"library_dot_n\": %.7g, \"ggx_naive\": %.7g, \"ggx_toksvig\": %.7g, \"gain_analytic\": %.5f, "
                     "\"gain_library\": %.5f, \"gain_ggx\": %.5f}%s\n",
                     r.level, r.s, r.naive, r.analytic, r.library, r.libraryDotN, r.ggxNaive, r.ggxToksvig,
                     r.gain(r.analytic), r.gain(r.library), 1 - r.ggxToksvig / r.ggxNaive, i + 1 < rows.size() ? "," : "");
-      out << line;
     }
-    out << "  ]\n}\n";
+    out += "  ]\n}\n";
+    if (const std::string problem = glint::tools::writeTextFile(options.json, out); !problem.empty())
+      fail("--json: " + problem);
     std::printf("wrote %s\n", options.json.c_str());
   }
   if (!options.png.empty()) {
@@ -551,5 +558,13 @@ int main(int argc, char** argv) {
   const glint::tools::ParseOutcome parsed = glint::tools::parseToksvigCompareArguments(
       std::vector<std::string>(argv + 1, argv + argc), options, std::cout, std::cerr);
   if (!parsed.run) return parsed.exitCode;
-  return run(options);
+  // The pond objects the image is drawn with throw on a failed Vulkan call, and a map too large for the
+  // host's memory throws std::bad_alloc: either is one line and exit 1, as every other failure here.
+  try {
+    return run(options);
+  } catch (const std::bad_alloc&) {
+    fail("out of host memory");
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
 }

@@ -1,6 +1,7 @@
 #include "glint_toksvig_compare_options.h"
 
 #include <cstdio>
+#include <string>
 
 #include "tool_cli_app.h"
 
@@ -38,6 +39,16 @@ ParseOutcome parseToksvigCompareArguments(const std::vector<std::string>& argume
   }
   if (options.panelWidth < 8 || options.panelHeight < 8 || options.gtSide < 1)
     return badArgument(app.get_name(), "--panel-width, --panel-height must be >= 8 and --gt-side >= 1", err, 2);
+  // Upper bounds: the image is 4 panels wide (the device's maxImageDimension2D is checked when it is
+  // drawn), the ground truth takes side^2 samples a pixel, and the synthetic map's float64 copies take
+  // about 100 bytes a texel.
+  if (options.panelWidth > kMaxPanelSide || options.panelHeight > kMaxPanelSide)
+    return badArgument(app.get_name(), "--panel-width, --panel-height must be <= " + std::to_string(kMaxPanelSide),
+                       err, 2);
+  if (options.gtSide > kMaxGroundTruthSide)
+    return badArgument(app.get_name(), "--gt-side must be <= " + std::to_string(kMaxGroundTruthSide), err, 2);
+  if (options.synthetic > kMaxSyntheticSize)
+    return badArgument(app.get_name(), "--synthetic must be <= " + std::to_string(kMaxSyntheticSize), err, 2);
   return outcome;
 }
 

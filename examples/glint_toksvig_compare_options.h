@@ -18,6 +18,11 @@
 
 namespace glint::tools {
 
+// The largest --panel-width and --panel-height, --gt-side and --synthetic the parser accepts.
+inline constexpr uint32_t kMaxPanelSide = 4096;
+inline constexpr uint32_t kMaxGroundTruthSide = 64;
+inline constexpr uint32_t kMaxSyntheticSize = 4096;
+
 struct ToksvigCompareOptions {
   std::string map = GLINT_DEFAULT_NORMAL_MAP;
   uint32_t synthetic = 0;

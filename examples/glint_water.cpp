@@ -6,6 +6,7 @@
 #include <glint/io.h>
 
 #include "glint_water_options.h"
+#include "tool_output.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -24,13 +25,8 @@
 
 namespace {
 
+using glint::tools::median;
 using pond::check;
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::sort(values.begin(), values.end());
-  return values[values.size() / 2];
-}
 
 // Per frame in flight: a command buffer, a fence, and a buffer the finished frame is copied into when
 // it is one the program writes out (the only read-back, and it happens frames later).
@@ -111,6 +107,7 @@ int main(int argc, char** argv) {
     std::vector<double> simulationMs, publishMs, drawMs;
     uint64_t steps = 0;
     const float frameSeconds = 1.0f / 60.0f;
+    const pond::IdleOnExit idle(vkDevice);  // an exception below leaves frames in flight
     for (uint32_t frame = 0; frame < frames; ++frame) {
       const uint32_t index = frame % kFramesInFlight;
       Slot& slot = slots[index];

@@ -34,6 +34,16 @@ namespace {
 
 using pond::check;
 
+// An acquire or present result: a suboptimal swapchain still presents (the window keeps its size, so it
+// is not recreated); an out-of-date one cannot, and ends the viewer with that reason.
+void checkPresent(VkResult result, const char* what) {
+  if (result == VK_SUBOPTIMAL_KHR) return;
+  if (result == VK_ERROR_OUT_OF_DATE_KHR)
+    throw std::runtime_error(std::string(what) + ": the window's surface changed under its fixed-size swapchain "
+                             "(VK_ERROR_OUT_OF_DATE_KHR)");
+  check(result, what);
+}
+
 struct Swapchain {
   VkSwapchainKHR swapchain = VK_NULL_HANDLE;
   VkFormat format = VK_FORMAT_UNDEFINED;
@@ -329,6 +339,7 @@ int main(int argc, char** argv) {
     auto last = std::chrono::steady_clock::now();
     float seconds = 0.0f;
     const uint32_t frames = options.frames;  // 0: until the window closes
+    const pond::IdleOnExit idle(vkDevice);  // an exception below leaves frames in flight
     for (uint32_t frame = 0; !glfwWindowShouldClose(window) && (frames == 0 || frame < frames); ++frame) {
       glfwPollEvents();
       const auto now = std::chrono::steady_clock::now();
@@ -347,8 +358,9 @@ int main(int argc, char** argv) {
       Slot& slot = slots[frame % kFramesInFlight];
       pond::waitForSlot(vkDevice, slot);
       uint32_t imageIndex = 0;
-      check(vkAcquireNextImageKHR(vkDevice, swapchain.swapchain, UINT64_MAX, slot.acquired, VK_NULL_HANDLE, &imageIndex),
-            "vkAcquireNextImageKHR");
+      checkPresent(vkAcquireNextImageKHR(vkDevice, swapchain.swapchain, UINT64_MAX, slot.acquired, VK_NULL_HANDLE,
+                                         &imageIndex),
+                   "vkAcquireNextImageKHR");
       const pond::StageTimes times = timer.collect(frame % kFramesInFlight);  // this slot's previous frame
 
       ImGui_ImplVulkan_NewFrame();
@@ -417,7 +429,7 @@ int main(int argc, char** argv) {
       present.swapchainCount = 1;
       present.pSwapchains = &swapchain.swapchain;
       present.pImageIndices = &imageIndex;
-      check(vkQueuePresentKHR(gpu.queue(), &present), "vkQueuePresentKHR");
+      checkPresent(vkQueuePresentKHR(gpu.queue(), &present), "vkQueuePresentKHR");
 
       const uint32_t shot = options.screenshotFrame;
       if (!markerWritten && shot != 0 && frame + 1 >= shot && !options.marker.empty()) {

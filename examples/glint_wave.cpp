@@ -130,10 +130,12 @@ int main(int argc, char** argv) {
   if (glint::Status status = glint::io::writeImage(out, result); !status) return fail("--out: " + status.message());
 
   if (!quiet) {
+    // Wall clock over the submits, so it includes the first one's uploads and, on lavapipe, the
+    // pipelines' compilation at first use: glint-bench times the steps themselves.
     std::printf("glint-wave: %llu steps of %u x %u (k = %g, d = %.9g, %s edges) in %.1f ms on %s", (unsigned long long)steps,
                 width, height, sim->courantSquared(), sim->dampingPerStep(), boundary.c_str(), seconds * 1000,
                 device->deviceName().c_str());
-    if (steps > 0) std::printf(" (%.2f ms per 1000 steps)", seconds * 1e6 / double(steps));
+    if (steps > 0) std::printf(" (%.2f ms per 1000 steps, wall clock, set-up included)", seconds * 1e6 / double(steps));
     std::printf("\n");
     if (sim->nonFiniteCellsWhenIdle() > 0)
       std::printf("glint-wave: %u non-finite cells were reset to 0\n", sim->nonFiniteCellsWhenIdle());

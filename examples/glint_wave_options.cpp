@@ -1,7 +1,9 @@
 #include "glint_wave_options.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "tool_cli_app.h"
 
@@ -39,6 +41,13 @@ ParseOutcome parseWaveArguments(const std::vector<std::string>& arguments, WaveO
     return badArgument(app.get_name(), "--k " + number(options.k) + ": must be in (0, 0.5]", err);
   if (!(options.dt > 0) || !std::isfinite(options.dt))
     return badArgument(app.get_name(), "--dt " + number(options.dt) + ": must be a positive number of seconds", err);
+  // Heights are signed floats: an 8-bit format would clamp every trough to 0 and still succeed.
+  std::string extension = std::filesystem::path(options.out).extension().string();
+  for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (extension != ".exr")
+    return badArgument(app.get_name(),
+                       "--out " + options.out + ": must name an .exr file (heights are signed 32-bit floats)",
+                       err);
   return outcome;
 }
 

@@ -285,7 +285,15 @@ if(TARGET glint-toksvig-compare)
   add_test(NAME tools.toksvig_compare.refuses_missing_map
     COMMAND ${CMAKE_COMMAND} -DEXPECT=no_such_map -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake
             -- $<TARGET_FILE:glint-toksvig-compare> --map ${GLINT_COMPARE_OUT}/no_such_map.png)
-  set_tests_properties(tools.toksvig_compare.refuses_exponent tools.toksvig_compare.refuses_missing_map PROPERTIES
+  # Sizes past the parser's bounds (a 20000-pixel image, 2 x 10^10 doubles) are refused before any work.
+  add_test(NAME tools.toksvig_compare.refuses_panel_width
+    COMMAND ${CMAKE_COMMAND} "-DEXPECT=--panel-width, --panel-height must be <= 4096"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake -- $<TARGET_FILE:glint-toksvig-compare> --panel-width 5000)
+  add_test(NAME tools.toksvig_compare.refuses_synthetic_size
+    COMMAND ${CMAKE_COMMAND} "-DEXPECT=--synthetic must be <= 4096"
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake -- $<TARGET_FILE:glint-toksvig-compare> --synthetic 100000)
+  set_tests_properties(tools.toksvig_compare.refuses_exponent tools.toksvig_compare.refuses_missing_map
+                       tools.toksvig_compare.refuses_panel_width tools.toksvig_compare.refuses_synthetic_size PROPERTIES
                        LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
 endif()
 

@@ -151,7 +151,10 @@ TEST_CASE("glint-wave rejects bad input with one line and a non-zero exit", "[.]
        "10 x 10"},
       {"bad_boundary", init + " --steps 10 --k 0.3 --boundary sideways" + out, "sideways"},
       {"missing_out", init + " --steps 10 --k 0.3", "--out"},
+      {"out_not_exr", init + " --steps 10 --k 0.3 --out '" + kOutput + "wave_bad.png'", "must name an .exr file"},
   };
+  std::filesystem::remove(kOutput + "wave_bad.exr");
+  std::filesystem::remove(kOutput + "wave_bad.png");
   for (const Case& c : cases) {
     INFO(c.name << ": " << c.arguments);
     const Run run = runTool(c.arguments, std::string("wave_error_") + c.name);
@@ -162,5 +165,8 @@ TEST_CASE("glint-wave rejects bad input with one line and a non-zero exit", "[.]
     // One line: a single newline, at the end.
     CHECK(std::count(run.stderrText.begin(), run.stderrText.end(), '\n') == 1);
     CHECK(run.stderrText.back() == '\n');
+    // Refused before anything ran: no output file.
+    CHECK(!std::filesystem::exists(kOutput + "wave_bad.exr"));
+    CHECK(!std::filesystem::exists(kOutput + "wave_bad.png"));
   }
 }

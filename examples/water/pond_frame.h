@@ -23,6 +23,20 @@ struct FrameTarget {
   VkAccessFlags2 lastAccess = VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT;
 };
 
+// Waits for the device to go idle when it goes out of scope. Declared after the objects a frame loop
+// uses, it runs before their destructors, also when an exception leaves the loop with frames in flight
+// (a failed PNG write, say), so nothing is destroyed while the GPU may still use it.
+class IdleOnExit {
+ public:
+  explicit IdleOnExit(VkDevice device) : device_(device) {}
+  IdleOnExit(const IdleOnExit&) = delete;
+  IdleOnExit& operator=(const IdleOnExit&) = delete;
+  ~IdleOnExit() { vkDeviceWaitIdle(device_); }
+
+ private:
+  VkDevice device_;
+};
+
 // Waits until the slot's previous frame has finished on the GPU.
 void waitForSlot(VkDevice device, const FrameSlot& slot);
 // Resets the slot's fence and command pool and begins its command buffer (one-time submit).
