@@ -189,6 +189,15 @@ void onMouseButton(GLFWwindow* window, int button, int action, int mods) {
     if (!g_input->moved) {
       g_input->clicked = true;
       glfwGetCursorPos(window, &g_input->clickX, &g_input->clickY);
+      // The cursor is in screen coordinates, the pick in the swapchain's pixels: they differ by the
+      // display's content scale (2 on many HiDPI set-ups).
+      int windowWidth = 0, windowHeight = 0, pixelWidth = 0, pixelHeight = 0;
+      glfwGetWindowSize(window, &windowWidth, &windowHeight);
+      glfwGetFramebufferSize(window, &pixelWidth, &pixelHeight);
+      if (windowWidth > 0 && windowHeight > 0) {
+        g_input->clickX *= double(pixelWidth) / windowWidth;
+        g_input->clickY *= double(pixelHeight) / windowHeight;
+      }
     }
     g_input->dragging = false;
   }
@@ -434,7 +443,10 @@ int main(int argc, char** argv) {
       const uint32_t shot = options.screenshotFrame;
       if (!markerWritten && shot != 0 && frame + 1 >= shot && !options.marker.empty()) {
         vkQueueWaitIdle(gpu.queue());  // the frame is on screen before the test captures it
-        std::ofstream(options.marker) << frame + 1 << "\n";
+        std::ofstream marker(options.marker);
+        marker << frame + 1 << "\n";
+        marker.close();
+        if (!marker) throw std::runtime_error("--marker " + options.marker + ": cannot write");
         markerWritten = true;
         // Hold the frame (no new one is drawn) until the test has captured it and removed the marker,
         // for a minute at most, or until the window is closed or Esc pressed.

@@ -143,6 +143,16 @@ if(TARGET glint-water)
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/water/viewer_test.sh $<TARGET_FILE:glint-water-viewer>
               $<TARGET_FILE:water-check> ${CMAKE_CURRENT_BINARY_DIR}/output/viewer)
     set_tests_properties(water.viewer_window PROPERTIES LABELS water ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
+    # The held frame needs its marker, and must be one the run draws: refused before a window opens.
+    add_test(NAME tools.viewer.refuses_screenshot_without_marker
+      COMMAND ${CMAKE_COMMAND} "-DEXPECT=--screenshot-frame requires --marker"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake -- $<TARGET_FILE:glint-water-viewer> --screenshot-frame 5)
+    add_test(NAME tools.viewer.refuses_screenshot_after_last_frame
+      COMMAND ${CMAKE_COMMAND} "-DEXPECT=--screenshot-frame 50: after the last of --frames 41"
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake -- $<TARGET_FILE:glint-water-viewer> --frames 41
+              --screenshot-frame 50 --marker ${CMAKE_CURRENT_BINARY_DIR}/output/viewer-never-written)
+    set_tests_properties(tools.viewer.refuses_screenshot_without_marker tools.viewer.refuses_screenshot_after_last_frame
+                         PROPERTIES LABELS tools ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}")
   endif()
 endif()
 
