@@ -462,9 +462,11 @@ int run(const Options& options) {
             const double naive = std::pow(cosine, s);
             const double ft = r / (r + s * (1 - r));
             const double analytic = r > 0 ? ft * std::pow(cosine, ft * s) : 0.0;
+            // As a shader takes them from the texel (glint/toksvig.h): r, and Na at that length.
             const float* t = &gpuChain[level][(size_t(y) * w + x) * 4];
-            const float gr = 1.0f - t[3];
-            const float gnh = float(t[0] * H.x + t[1] * H.y + t[2] * H.z);
+            const float gr = glint::toksvig::lengthFromMip(t[0], t[1], t[2], t[3]);
+            const glint::toksvig::MipNormal gn = glint::toksvig::normalFromMip(t[0], t[1], t[2], t[3]);
+            const float gnh = float(gn.x * H.x + gn.y * H.y + gn.z * H.z);
             const float library = glint::reference::lookup(glint::SpecularLutLayout::warped, lutTexels[e], lutDesc.width,
                                                            lutDesc.height, float(s), gnh, gr * gr);
             const float libraryDotN =

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <system_error>
 
+#include <unistd.h>
+
 namespace glint::tools {
 
 double median(std::vector<double> values) {
@@ -28,8 +30,19 @@ std::string jsonString(const std::string& text) {
 
 std::string writeTextFile(const std::string& path, const std::string& text) {
   const std::filesystem::path target(path);
+  std::error_code ec;
+  // Something other than a regular file (a terminal, a pipe, /dev/stdout, a symbolic link) is written
+  // through, not replaced.
+  if (std::filesystem::exists(std::filesystem::symlink_status(target, ec)) &&
+      !std::filesystem::is_regular_file(std::filesystem::symlink_status(target, ec))) {
+    std::ofstream out(target, std::ios::binary);
+    out.write(text.data(), std::streamsize(text.size()));
+    out.close();
+    return out ? "" : "cannot write '" + path + "'";
+  }
+  // A temporary name of this process's own, so that two runs writing one path do not share it.
   std::filesystem::path temporary = target;
-  temporary.replace_filename(target.filename().string() + ".glint-partial");
+  temporary.replace_filename(target.filename().string() + "." + std::to_string(getpid()) + ".glint-partial");
   std::string problem;
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
@@ -38,7 +51,6 @@ std::string writeTextFile(const std::string& path, const std::string& text) {
     out.close();
     if (!out) problem = "cannot write '" + path + "': writing " + temporary.string() + " failed";
   }
-  std::error_code ec;
   if (problem.empty()) {
     std::filesystem::rename(temporary, target, ec);
     if (ec) problem = "cannot write '" + path + "': cannot rename the finished file into place: " + ec.message();

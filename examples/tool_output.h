@@ -14,7 +14,8 @@ double median(std::vector<double> values);
 std::string jsonString(const std::string& text);
 
 // Writes `text` to `path` whole or not at all, as glint::io writes images: into a file beside it, renamed
-// into place once complete. Returns "" or what went wrong, naming the path.
+// into place once complete. A path that exists and is not a regular file (a pipe, /dev/stdout, a
+// symbolic link) is written through instead. Returns "" or what went wrong, naming the path.
 std::string writeTextFile(const std::string& path, const std::string& text);
 
 // printf into the end of `text`.

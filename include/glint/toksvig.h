@@ -32,9 +32,12 @@ inline float clampLength(float r) { return std::clamp(r, 0.0f, 1.0f); }
 // r = |Na| of a texel fetched from ToksvigMipGenerator::normalMips(), (x, y, z, a) with a = 1 - |Na|:
 // 1 - a carries the shortening within each texel at full precision, and the length of (x, y, z) the
 // spread between the texels a bilinear or trilinear fetch blends (it averages a); the shorter wins.
-// fp16 storage shortens each of x, y, z by up to 2^-10 of itself (toward zero, which Vulkan allows), so
-// the length is divided by 1 - 2^-10 (times 1.000977517) first: on one texel r is then 1 - a, where the
-// rounded length alone would lower ft by a quarter at s = 1024.
+// fp16 storage shortens each of x, y, z by up to 2^-10 of itself (toward zero, which Vulkan allows; a
+// subnormal component, below 2^-14, by up to 6e-8), so the length is divided by 1 - 2^-10 (times
+// 1.000977517) first: on one texel r is then 1 - a, where the rounded length alone took a third off
+// ft at s = 1024 (0.68 for a flat texel on lavapipe). The price: a spread between blended texels
+// smaller than about 2^-10 of |Na| no longer shortens r (two texels 3 degrees apart: ft 1 instead of
+// 0.74 at s = 1024); the coarser level's a, which trilinear filtering blends in, still carries it.
 inline float lengthFromMip(float x, float y, float z, float a) {
   return std::min(1.0f - a, std::sqrt(x * x + y * y + z * z) * 1.000977517f);
 }

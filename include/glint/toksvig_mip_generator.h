@@ -14,10 +14,11 @@
 //   of ft at high exponents (ft = 1 / (1 + s (1 - r) / r): at s = 1024 the first step below 1 takes ft
 //   from 1 to 0.67). The 6e-8 floor moves ft by at most about s * 6e-8: 6e-5 at
 //   s = 1024, 4e-3 at the largest exponent fp16 holds (65504). In a
-//   shader: r = toksvigLengthFromMip(texel), then toksvigSpecular(dot(texel.rgb, h), r, s), both of
-//   glint/toksvig.glsl. r is 1 - A on a single texel; filtering across texels (bilinear, trilinear)
-//   averages A, i.e. the shortening within each texel, while the spread between the texels blended is in
-//   length(texel.rgb), so the function takes min(1 - A, length(rgb)) and keeps both (toksvig::lengthFromMip).
+//   shader: na = toksvigNormalFromMip(texel), then toksvigSpecular(na, h, s), both of glint/toksvig.glsl.
+//   Its length r = toksvigLengthFromMip(texel) is 1 - A on a single texel; filtering across texels
+//   (bilinear, trilinear) averages A, i.e. the shortening within each texel, while the spread between the
+//   texels blended is in length(texel.rgb), so the function takes the shorter of 1 - A and that length
+//   counted beyond fp16's rounding (toksvig::lengthFromMip says why and what it costs).
 // - toksvigFactorMips() when desc.exponent > 0, R16G16_SFLOAT: (ft, ft * s) for that Blinn-Phong exponent.
 // - ggxAlphaMips() when desc.roughness != none, R16_SFLOAT: GGX alpha' with alpha'^2 = alpha^2 + 2 sigma2,
 //   clamped to 1 (alpha = perceptual roughness squared, glint/toksvig.h). With a roughness map, alpha^2

@@ -20,7 +20,8 @@ float toksvigFactor(float r, float s) {
 // texel to fp16's precision, length(rgb) the spread between the texels the fetch blended. fp16 storage
 // shortens each of x, y, z by up to 2^-10 of itself (rounding toward zero, which Vulkan allows and
 // lavapipe does), so length(rgb) counts only once divided by 1 - 2^-10: on one texel r is then 1 - a,
-// where the rounded length alone would cost ft a quarter of itself at s = 1024.
+// where the rounded length alone took a third off ft at s = 1024. A spread below about 2^-10 of |Na|
+// between blended texels no longer shortens r (glint/toksvig.h, lengthFromMip).
 float toksvigLengthFromMip(vec4 texel) { return min(1.0 - texel.a, length(texel.rgb) * 1.000977517); }
 
 // Na of a (filtered) normalMips() texel at that length r: the stored direction, scaled to r. Its dot
@@ -40,15 +41,16 @@ float toksvigSpecularFromCosine(float cosine, float r, float s) {
   return ft * pow(clamp(cosine, 0.0, 1.0), ft * s);
 }
 
-// The analytic path: one pow, one division (r: toksvigLengthFromMip of the texel Na came from).
+// The analytic path: one pow, one division (for a normalMips() texel: nDotH = dot(Na, h) and r = |Na|
+// with Na = toksvigNormalFromMip(texel)).
 float toksvigSpecular(float nDotH, float r, float s) {
   r = clamp(r, 0.0, 1.0);
   if (r <= 0.0) return 0.0;
   return toksvigSpecularFromCosine(max(nDotH, 0.0) / r, r, s);
 }
 
-// From the vectors, with r = length(na): na is the filtered (unnormalized) normal in full precision, h the
-// half vector. For a normalMips() texel take r from toksvigLengthFromMip and use the (Na.H, r) form.
+// From the vectors, with r = length(na): na is the filtered (unnormalized) normal, h the half vector. For
+// a normalMips() texel, na = toksvigNormalFromMip(texel).
 float toksvigSpecular(vec3 na, vec3 h, float s) { return toksvigSpecular(dot(na, h), length(na), s); }
 
 float toksvigExponentFromAlpha(float alpha) { return 2.0 / max(alpha * alpha, 1e-8) - 2.0; }
