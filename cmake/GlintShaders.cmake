@@ -2,12 +2,12 @@
 #
 # Compiles each GLSL file to SPIR-V for Vulkan 1.3 with glslangValidator, optimizes it with spirv-opt
 # (`-O`'s passes and three more, cmake/OptimizeSpirv.cmake), checks it with spirv-val and turns it
-# into a header <stem>_<stage>.spv.h holding `inline constexpr uint32_t <stem>_<stage>[]`. glslang's SPIR-V is unoptimized (every function call,
-# local variable and temporary as written), and a driver that compiles at pipeline creation pays for it
-# there: spirv-opt halved lavapipe's vkCreateComputePipelines for the Toksvig single-pass shader
-# (examples/bench/README.md). spirv-opt does no unsafe floating-point rewrites; the driver may still
-# fuse or order arithmetic differently, and results stay within the tests' tolerances (the pond's frames
-# moved by at most 1 in 255).
+# into a header <stem>_<stage>.spv.h holding `inline constexpr uint32_t <stem>_<stage>[]`. glslang's
+# SPIR-V is unoptimized (every function call, local variable and temporary as written), and a driver
+# that compiles at pipeline creation pays for it there: spirv-opt halved lavapipe's
+# vkCreateComputePipelines for the Toksvig single-pass shader (examples/bench/README.md). spirv-opt does
+# no unsafe floating-point rewrites; the driver may still fuse or order arithmetic differently, and
+# results stay within the tests' tolerances (the pond's frames moved by at most 1 in 255).
 # glslangValidator writes a depfile, so a change to any #included file rebuilds the shader.
 # GLINT_SPIRV_CACHE_DIR (empty: off; the presets set build/spirv-cache) keeps spirv-opt's output by the
 # hash of its input, so build trees that compile the same shaders optimize each only once

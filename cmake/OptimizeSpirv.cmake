@@ -4,8 +4,8 @@
 # With CACHE_DIR, the checked result is kept there under a name made from the SHA-256 of the input and
 # of the spirv-opt version and flags, and a later run on the same input (another build tree, a
 # reconfigure) copies it instead of optimizing again: the eight-level register strips alone take
-# spirv-opt about half a minute. An entry is written under a temporary name and renamed into place, so build
-# trees that share the directory never read half an entry. The cache only saves time: when it cannot
+# spirv-opt about half a minute. An entry is written under a temporary name and renamed into place, so
+# build trees that share the directory never read half an entry. The cache only saves time: when it cannot
 # be keyed or written, the shader is optimized as without it, with a warning. Nothing prunes it; entries
 # are a few hundred KB at most, and deleting the directory is always safe.
 if(NOT SPIRV_OPT OR NOT SPIRV_VAL OR NOT INPUT)

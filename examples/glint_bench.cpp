@@ -562,26 +562,26 @@ int main(int argc, char** argv) {
     auto openJson = [&]() -> std::string {
       std::string file;
       appendf(file, "{\n  \"device\": %s,\n  \"driver\": %s,\n  \"lp_num_threads\": %s,\n  \"runs\": %u,\n  \"quick\": %s,\n",
-                   jsonString(gpu.deviceName()).c_str(), jsonString(gpu.driverInfo()).c_str(), jsonString(threads).c_str(),
-                   runs, quick ? "true" : "false");
+              jsonString(gpu.deviceName()).c_str(), jsonString(gpu.driverInfo()).c_str(), jsonString(threads).c_str(),
+              runs, quick ? "true" : "false");
       appendf(file, "  \"mesa_shader_cache_disable\": %s,\n  \"glibc_tunables\": %s,\n", jsonString(shaderCacheDisable).c_str(),
-                   jsonString(glibcTunables).c_str());
+              jsonString(glibcTunables).c_str());
       appendf(file,
-                   "  \"substeps_per_dispatch\": %u,\n  \"blocked_kernel\": %s,\n  \"substeps_per_dispatch_used\": %u,\n"
-                   "  \"blocked_kernel_used\": %s,\n  \"blocked_substeps_per_dispatch\": %u,\n",
-                   substeps, jsonString(options.blockedKernel).c_str(), startup.substepsUsed,
-                   jsonString(startup.blockedKernelName()).c_str(), blockedSubsteps);
+              "  \"substeps_per_dispatch\": %u,\n  \"blocked_kernel\": %s,\n  \"substeps_per_dispatch_used\": %u,\n"
+              "  \"blocked_kernel_used\": %s,\n  \"blocked_substeps_per_dispatch\": %u,\n",
+              substeps, jsonString(options.blockedKernel).c_str(), startup.substepsUsed,
+              jsonString(startup.blockedKernelName()).c_str(), blockedSubsteps);
       return file;
     };
     auto closeJsonWithStartup = [&](std::string file) {
       appendf(file,
-                   "  \"startup\": {\"threads\": %u, \"context_ms\": %.6g, \"wavesim_ms\": %.6g, \"toksvig_mips_ms\": %.6g, "
-                   "\"specular_lut_ms\": %.6g, \"objects_ms\": %.6g, \"total_ms\": %.6g, \"pipelines\": %u, \"pipelines_ms\": %.6g, \"first_use_ms\": %.6g, "
-                   "\"wavesim_128_bytes\": %llu, \"toksvig_mips_256_bytes\": %llu, \"specular_lut_bytes\": %llu}\n}\n",
-                   startup.threads, startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs,
-                   startup.objectsMs, startup.totalMs(), startup.pipelines, startup.pipelineMs, startup.firstUseMs,
-                   (unsigned long long)startup.waveSimBytes,
-                   (unsigned long long)startup.toksvigBytes, (unsigned long long)startup.specularBytes);
+              "  \"startup\": {\"threads\": %u, \"context_ms\": %.6g, \"wavesim_ms\": %.6g, \"toksvig_mips_ms\": %.6g, "
+              "\"specular_lut_ms\": %.6g, \"objects_ms\": %.6g, \"total_ms\": %.6g, \"pipelines\": %u, \"pipelines_ms\": %.6g, \"first_use_ms\": %.6g, "
+              "\"wavesim_128_bytes\": %llu, \"toksvig_mips_256_bytes\": %llu, \"specular_lut_bytes\": %llu}\n}\n",
+              startup.threads, startup.contextMs, startup.waveSimMs, startup.toksvigMs, startup.specularMs,
+              startup.objectsMs, startup.totalMs(), startup.pipelines, startup.pipelineMs, startup.firstUseMs,
+              (unsigned long long)startup.waveSimBytes,
+              (unsigned long long)startup.toksvigBytes, (unsigned long long)startup.specularBytes);
       if (const std::string problem = glint::tools::writeTextFile(jsonPath, file); !problem.empty())
         throw std::runtime_error(problem);
       std::printf("wrote %s\n", jsonPath.c_str());
@@ -897,41 +897,41 @@ int main(int argc, char** argv) {
         for (size_t i = 0; i < rows.size(); ++i) {
           const WaveRow& row = rows[i];
           appendf(file,
-                       "    {\"size\": %u, \"steps\": %u, \"bare_cells_per_s\": %.6g, \"wavesim_cells_per_s\": %.6g, "
-                       "\"wavesim_full_cells_per_s\": %.6g, \"cpu_reference_cells_per_s\": %.6g, \"wavesim_over_bare\": %.4f, "
-                       "\"wavesim_full_over_bare\": %.4f, \"wavesim_blocked_cells_per_s\": %.6g, \"wavesim_blocked_over_bare\": %.4f, "
-                       "\"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
-                       "\"wavesim_bytes_per_cell\": %.4f}%s\n",
-                       row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep), row.cellsPerSecond(row.waveMsPerStep),
-                       row.cellsPerSecond(row.waveFullMsPerStep), row.cellsPerSecond(row.cpuMsPerStep), row.ratio, row.fullRatio,
-                       row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio,
-                       row.waveMsPerStep, (unsigned long long)row.waveBytes,
-                       double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
+                  "    {\"size\": %u, \"steps\": %u, \"bare_cells_per_s\": %.6g, \"wavesim_cells_per_s\": %.6g, "
+                  "\"wavesim_full_cells_per_s\": %.6g, \"cpu_reference_cells_per_s\": %.6g, \"wavesim_over_bare\": %.4f, "
+                  "\"wavesim_full_over_bare\": %.4f, \"wavesim_blocked_cells_per_s\": %.6g, \"wavesim_blocked_over_bare\": %.4f, "
+                  "\"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
+                  "\"wavesim_bytes_per_cell\": %.4f}%s\n",
+                  row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep), row.cellsPerSecond(row.waveMsPerStep),
+                  row.cellsPerSecond(row.waveFullMsPerStep), row.cellsPerSecond(row.cpuMsPerStep), row.ratio, row.fullRatio,
+                  row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio,
+                  row.waveMsPerStep, (unsigned long long)row.waveBytes,
+                  double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
         }
         appendf(file, "  ],\n");
         appendf(file,
-                     "  \"frame\": {\"grid\": 128, \"width\": 1280, \"height\": 720, \"frames\": %u, \"simulation_ms\": %.6g, "
-                     "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g, "
-                     "\"seed_batch\": %u, \"seed_ms_per_frame\": %.6g, \"seed_share\": %.6g, "
-                     "\"pond_substeps_per_dispatch\": %u},\n",
-                     timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare, kSeedBatch, seedMs,
-                     seedShare, pondSubsteps);
+                "  \"frame\": {\"grid\": 128, \"width\": 1280, \"height\": 720, \"frames\": %u, \"simulation_ms\": %.6g, "
+                "\"publish_ms\": %.6g, \"water_ms\": %.6g, \"draw_ms\": %.6g, \"total_ms\": %.6g, \"water_share\": %.6g, "
+                "\"seed_batch\": %u, \"seed_ms_per_frame\": %.6g, \"seed_share\": %.6g, "
+                "\"pond_substeps_per_dispatch\": %u},\n",
+                timedFrames, frameSim, framePublish, frameWater, frameDraw, frameTotal, frameShare, kSeedBatch, seedMs,
+                seedShare, pondSubsteps);
       }
       if (!waveOnly) {
         appendf(file,
-                     "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g, "
-                     "\"create_ms\": %.6g, \"bytes\": %llu},\n",
-                     toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
+                "  \"toksvig_mips\": {\"size\": 2048, \"levels\": %u, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g, "
+                "\"create_ms\": %.6g, \"bytes\": %llu},\n",
+                toksvigLevels, toksvigGpuMs, toksvigCpuMs, toksvigCreateMs, (unsigned long long)toksvigBytes);
         appendf(file, "  \"toksvig_variants\": [\n");
         for (size_t i = 0; i < toksvigVariants.size(); ++i) {
           const ToksvigVariant& v = toksvigVariants[i];
           appendf(file, "    {\"path\": %s, \"block_side\": %u, \"gpu_ms\": %.6g, \"pipeline_ms\": %.6g}%s\n",
-                       v.path == glint::MipPath::singlePass ? "\"singlePass\"" : "\"perLevel\"", v.blockSide, v.gpuMs,
-                       v.pipelineMs, i + 1 < toksvigVariants.size() ? "," : "");
+                  v.path == glint::MipPath::singlePass ? "\"singlePass\"" : "\"perLevel\"", v.blockSide, v.gpuMs,
+                  v.pipelineMs, i + 1 < toksvigVariants.size() ? "," : "");
         }
         appendf(file, "  ],\n");
         appendf(file, "  \"specular_lut\": {\"exponents\": 3, \"size\": 128, \"gpu_ms\": %.6g, \"cpu_reference_ms\": %.6g},\n",
-                     lutGpuMs, lutCpuMs);
+                lutGpuMs, lutCpuMs);
       }
       closeJsonWithStartup(std::move(file));
     }

@@ -522,11 +522,11 @@ int run(const Options& options) {
     for (size_t i = 0; i < rows.size(); ++i) {
       const Row& r = rows[i];
       glint::tools::appendf(out,
-                    "    {\"level\": %u, \"exponent\": %g, \"naive\": %.7g, \"analytic_f64\": %.7g, \"library\": %.7g, "
-                    "\"library_dot_n\": %.7g, \"ggx_naive\": %.7g, \"ggx_toksvig\": %.7g, \"gain_analytic\": %.5f, "
-                    "\"gain_library\": %.5f, \"gain_ggx\": %.5f}%s\n",
-                    r.level, r.s, r.naive, r.analytic, r.library, r.libraryDotN, r.ggxNaive, r.ggxToksvig,
-                    r.gain(r.analytic), r.gain(r.library), 1 - r.ggxToksvig / r.ggxNaive, i + 1 < rows.size() ? "," : "");
+          "    {\"level\": %u, \"exponent\": %g, \"naive\": %.7g, \"analytic_f64\": %.7g, \"library\": %.7g, "
+          "\"library_dot_n\": %.7g, \"ggx_naive\": %.7g, \"ggx_toksvig\": %.7g, \"gain_analytic\": %.5f, "
+          "\"gain_library\": %.5f, \"gain_ggx\": %.5f}%s\n",
+          r.level, r.s, r.naive, r.analytic, r.library, r.libraryDotN, r.ggxNaive, r.ggxToksvig,
+          r.gain(r.analytic), r.gain(r.library), 1 - r.ggxToksvig / r.ggxNaive, i + 1 < rows.size() ? "," : "");
     }
     out += "  ]\n}\n";
     if (const std::string problem = glint::tools::writeTextFile(options.json, out); !problem.empty())

@@ -28,35 +28,40 @@ std::string jsonString(const std::string& text) {
   return out + "\"";
 }
 
+namespace {
+
+// "" or what failed in writing all of `text` to `file` (created or truncated).
+std::string writeWhole(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) return "cannot create " + file.string();
+  out.write(text.data(), std::streamsize(text.size()));
+  out.close();
+  return out ? "" : "writing " + file.string() + " failed";
+}
+
+}  // namespace
+
 std::string writeTextFile(const std::string& path, const std::string& text) {
   const std::filesystem::path target(path);
   std::error_code ec;
   // Something other than a regular file (a terminal, a pipe, /dev/stdout, a symbolic link) is written
   // through, not replaced.
-  if (std::filesystem::exists(std::filesystem::symlink_status(target, ec)) &&
-      !std::filesystem::is_regular_file(std::filesystem::symlink_status(target, ec))) {
-    std::ofstream out(target, std::ios::binary);
-    out.write(text.data(), std::streamsize(text.size()));
-    out.close();
-    return out ? "" : "cannot write '" + path + "'";
+  const std::filesystem::file_status status = std::filesystem::symlink_status(target, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    const std::string problem = writeWhole(target, text);
+    return problem.empty() ? "" : "cannot write '" + path + "': " + problem;
   }
   // A temporary name of this process's own, so that two runs writing one path do not share it.
   std::filesystem::path temporary = target;
   temporary.replace_filename(target.filename().string() + "." + std::to_string(getpid()) + ".glint-partial");
-  std::string problem;
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) return "cannot write '" + path + "': cannot create " + temporary.string();
-    out.write(text.data(), std::streamsize(text.size()));
-    out.close();
-    if (!out) problem = "cannot write '" + path + "': writing " + temporary.string() + " failed";
-  }
+  std::string problem = writeWhole(temporary, text);
   if (problem.empty()) {
     std::filesystem::rename(temporary, target, ec);
-    if (ec) problem = "cannot write '" + path + "': cannot rename the finished file into place: " + ec.message();
+    if (ec) problem = "cannot rename the finished file into place: " + ec.message();
   }
-  if (!problem.empty()) std::filesystem::remove(temporary, ec);
-  return problem;
+  if (problem.empty()) return "";
+  std::filesystem::remove(temporary, ec);
+  return "cannot write '" + path + "': " + problem;
 }
 
 void appendf(std::string& text, const char* format, ...) {
