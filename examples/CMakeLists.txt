@@ -18,7 +18,9 @@ set_target_properties(glint_tool_options PROPERTIES UNITY_BUILD ON UNITY_BUILD_B
 target_link_libraries(glint_tool_options PRIVATE CLI11::CLI11)
 target_include_directories(glint_tool_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(glint_tool_options PUBLIC cxx_std_20)
-target_compile_options(glint_tool_options PRIVATE -Wall -Wextra)
+# -O0: a tool parses its arguments once, and CLI11's code is most of this unit's compile time: 50 s at
+# -O2 -g against 18 s at -O0 -g with GCC here, 60 s against 20 s under the sanitize preset's clang.
+target_compile_options(glint_tool_options PRIVATE -O0 -Wall -Wextra)
 # glint-toksvig-compare's default map, public so that every user of its options sees the same default.
 target_compile_definitions(glint_tool_options PUBLIC
   GLINT_DEFAULT_NORMAL_MAP="${CMAKE_CURRENT_SOURCE_DIR}/data/normals/pmndrs_normals_0001.png")

@@ -23,6 +23,23 @@ if(GLINT_SANITIZE)
 endif()
 target_compile_options(glint_test_runner PRIVATE ${GLINT_TEST_RUNNER_OPTIONS})
 
+# The tests' own code in the sanitizer build (the test binaries and check programs, not the library, glint::io
+# or the tools, which keep the preset's -O1): -O0, where ASan checks every access as written and the
+# instrumentation costs half the compile time (test_toksvig_mips.cpp took 17 s at -O1 and 9 s at -O0
+# here), and no libFuzzer coverage, which only the code the fuzz targets reach needs. The support files
+# that walk every texel or cell of a result (reading chains back, comparing them, summing fields) keep
+# -O1 (and parse their headers themselves: the precompiled one is -O0): at -O0 each vector index is a
+# call, and they took the real-map chain test from 10 s to 16 s.
+set(GLINT_TEST_CODE_OPTIONS "")
+if(GLINT_SANITIZE)
+  list(APPEND GLINT_TEST_CODE_OPTIONS -O0)
+  set_source_files_properties(toksvig_test_support.cpp wave_test_support.cpp PROPERTIES COMPILE_OPTIONS -O1
+                              SKIP_PRECOMPILE_HEADERS ON)
+endif()
+if(GLINT_BUILD_FUZZERS)
+  list(APPEND GLINT_TEST_CODE_OPTIONS -fno-sanitize=fuzzer-no-link)
+endif()
+
 # The core tests, built as engines build the core: no exceptions, no RTTI, VK_NO_PROTOTYPES.
 add_executable(glint-tests
   gpu.cpp
@@ -52,6 +69,7 @@ target_precompile_headers(glint-tests PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:<catch2
 target_include_directories(glint-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
 target_compile_definitions(glint-tests PRIVATE VK_NO_PROTOTYPES GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data")
 target_compile_options(glint-tests PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti -Wall -Wextra -Wno-missing-field-initializers>)
+target_compile_options(glint-tests PRIVATE ${GLINT_TEST_CODE_OPTIONS})
 catch_discover_tests(glint-tests PROPERTIES ENVIRONMENT "${GLINT_TEST_ENVIRONMENT}" LABELS core)
 
 if(TARGET glint::io)
@@ -67,6 +85,7 @@ if(TARGET glint::io)
   target_sources(glint-io-tests PRIVATE test_normal_map_files.cpp test_toksvig_real_maps.cpp toksvig_test_support.cpp)
   target_link_libraries(glint-io-tests PRIVATE PkgConfig::OpenImageIO)
   target_link_libraries(glint-io-tests PRIVATE glint_test_runner glint::glint glint::io)
+  target_compile_options(glint-io-tests PRIVATE ${GLINT_TEST_CODE_OPTIONS})
   target_precompile_headers(glint-io-tests PRIVATE "$<$<COMPILE_LANGUAGE:CXX>:<catch2/catch.hpp$<ANGLE-R>>")
   target_include_directories(glint-io-tests PRIVATE ${PROJECT_SOURCE_DIR}/lib ${PROJECT_SOURCE_DIR}/shaders)
   target_compile_definitions(glint-io-tests PRIVATE GLINT_EXAMPLE_DATA_DIR="${PROJECT_SOURCE_DIR}/examples/data"
@@ -160,6 +179,7 @@ endif()
 if(TARGET glint-bake)
   add_executable(check_lut_file check_lut_file.cpp)
   target_link_libraries(check_lut_file PRIVATE glint::glint glint::io)
+  target_compile_options(check_lut_file PRIVATE ${GLINT_TEST_CODE_OPTIONS})
   set(GLINT_LUT_OUT ${CMAKE_CURRENT_BINARY_DIR}/output/tools)
   file(MAKE_DIRECTORY ${GLINT_LUT_OUT})
   function(glint_lut_bakes layout format exponents)
@@ -200,6 +220,7 @@ endif()
 if(TARGET glint-bake)
   add_executable(check_mips_files check_mips_files.cpp)
   target_link_libraries(check_mips_files PRIVATE glint::glint glint::io)
+  target_compile_options(check_mips_files PRIVATE ${GLINT_TEST_CODE_OPTIONS})
   set(GLINT_MIPS_OUT ${CMAKE_CURRENT_BINARY_DIR}/output/tools)
   set(GLINT_NORMALS ${PROJECT_SOURCE_DIR}/examples/data/normals)
   file(MAKE_DIRECTORY ${GLINT_MIPS_OUT})
