@@ -178,5 +178,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     case 1: fuzzSpecularLut(input, context, maxSide); break;
     default: fuzzToksvig(input, context, maxSide); break;
   }
+  // lavapipe frees a destroyed pipeline only at the queue's next submission, and nothing else here
+  // submits: without this one the pipelines of some 40,000 inputs (about 2 GB) stayed in the process,
+  // and a fast machine reached libFuzzer's memory limit within the 20 s run.
+  const glint::Status flushed = g_device->submit([](VkCommandBuffer) {});
+  GLINT_FUZZ_CHECK(flushed.ok(), "empty submission: %s", flushed.message().c_str());
   return 0;
 }
