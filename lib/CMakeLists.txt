@@ -8,6 +8,7 @@ add_library(glint STATIC
   reference_specular_lut.cpp
   resources.cpp
   specular_lut.cpp
+  sync.cpp
   vulkan_functions.cpp
   wave_sim.cpp
 )

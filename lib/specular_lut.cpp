@@ -75,11 +75,9 @@ Status validate(const detail::ContextState& context, const SpecularLutDesc& desc
                    ": must be VK_FORMAT_R16_SFLOAT or VK_FORMAT_R32_SFLOAT");
   if (desc.layout != SpecularLutLayout::seed && desc.layout != SpecularLutLayout::warped)
     return invalid("SpecularLutDesc.layout = " + std::to_string(int(desc.layout)) + ": must be seed or warped");
-  if (desc.finalState.layout == VK_IMAGE_LAYOUT_UNDEFINED || desc.finalState.layout == VK_IMAGE_LAYOUT_PREINITIALIZED)
-    return invalid("SpecularLutDesc.finalState.layout = " + std::to_string(int(desc.finalState.layout)) +
-                   ": the table must be handed out in a layout that keeps its contents");
-  if (desc.finalState.stages == VK_PIPELINE_STAGE_2_NONE)
-    return invalid("SpecularLutDesc.finalState.stages = 0: name the stages that read the table");
+  if (std::string problem = detail::readerStateProblem(desc.finalState, "SpecularLutDesc.finalState", "the table", true);
+      !problem.empty())
+    return invalid(problem);
 
   VkFormatProperties properties{};
   context.vk.vkGetPhysicalDeviceFormatProperties(context.physicalDevice, desc.format, &properties);

@@ -5,6 +5,8 @@
 
 #include <initializer_list>
 #include <span>
+#include <string>
+#include <string_view>
 
 #include "vulkan_functions.h"
 
@@ -14,6 +16,15 @@ inline VkImageSubresourceRange colorRange(uint32_t baseMip = 0, uint32_t mipCoun
                                           uint32_t baseLayer = 0, uint32_t layerCount = VK_REMAINING_ARRAY_LAYERS) {
   return {VK_IMAGE_ASPECT_COLOR_BIT, baseMip, mipCount, baseLayer, layerCount};
 }
+
+// Why glint cannot hand one of its outputs, `image` ("the surface"), out in `state`, the layout, stages
+// and accesses of the engine's reads of it, as a message that starts with `field`; empty when it can.
+// The layout must be one the image can be read in: GENERAL, SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL
+// and, with `transferSource`, TRANSFER_SRC_OPTIMAL. The stages and accesses must both be named: the
+// hand-out barrier orders glint's writes before those stages and makes them visible to those accesses,
+// so with either empty the engine's reads would race the writes.
+std::string readerStateProblem(const ImageState& state, std::string_view field, std::string_view image,
+                               bool transferSource);
 
 // A barrier from the state `from` (what last touched the image) to `to` (what touches it next).
 // from.layout = UNDEFINED discards the contents.

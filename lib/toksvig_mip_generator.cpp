@@ -90,21 +90,44 @@ bool isSrgb(VkFormat format) {
   }
 }
 
-// Channels of the uncompressed formats glint names; 4 for any other (not checked).
-uint32_t channelCount(VkFormat format) {
+// The channels of a format glint reads a roughness map from, 0 for any other: the UNORM and float
+// colour formats, which the shader's float sampler reads as they are (not the integer formats, which it
+// cannot read, nor SNORM, nor depth), the ones sRGB decoding would not bend (checkEngineImage refuses
+// sRGB with its own message).
+uint32_t roughnessChannels(VkFormat format) {
   switch (format) {
     case VK_FORMAT_R8_UNORM:
     case VK_FORMAT_R16_UNORM:
     case VK_FORMAT_R16_SFLOAT:
     case VK_FORMAT_R32_SFLOAT:
-    case VK_FORMAT_BC4_UNORM_BLOCK: return 1;
+    case VK_FORMAT_BC4_UNORM_BLOCK:
+    case VK_FORMAT_EAC_R11_UNORM_BLOCK: return 1;
     case VK_FORMAT_R8G8_UNORM:
     case VK_FORMAT_R16G16_UNORM:
     case VK_FORMAT_R16G16_SFLOAT:
     case VK_FORMAT_R32G32_SFLOAT:
-    case VK_FORMAT_BC5_UNORM_BLOCK: return 2;
-    case VK_FORMAT_R8G8B8_UNORM: return 3;
-    default: return 4;
+    case VK_FORMAT_BC5_UNORM_BLOCK:
+    case VK_FORMAT_EAC_R11G11_UNORM_BLOCK: return 2;
+    case VK_FORMAT_R8G8B8_UNORM:
+    case VK_FORMAT_B8G8R8_UNORM:
+    case VK_FORMAT_B10G11R11_UFLOAT_PACK32:
+    case VK_FORMAT_BC1_RGB_UNORM_BLOCK:
+    case VK_FORMAT_ETC2_R8G8B8_UNORM_BLOCK: return 3;
+    case VK_FORMAT_R8G8B8A8_UNORM:
+    case VK_FORMAT_B8G8R8A8_UNORM:
+    case VK_FORMAT_A8B8G8R8_UNORM_PACK32:
+    case VK_FORMAT_A2B10G10R10_UNORM_PACK32:
+    case VK_FORMAT_A2R10G10B10_UNORM_PACK32:
+    case VK_FORMAT_R16G16B16A16_UNORM:
+    case VK_FORMAT_R16G16B16A16_SFLOAT:
+    case VK_FORMAT_R32G32B32A32_SFLOAT:
+    case VK_FORMAT_BC1_RGBA_UNORM_BLOCK:
+    case VK_FORMAT_BC2_UNORM_BLOCK:
+    case VK_FORMAT_BC3_UNORM_BLOCK:
+    case VK_FORMAT_BC7_UNORM_BLOCK:
+    case VK_FORMAT_ETC2_R8G8B8A1_UNORM_BLOCK:
+    case VK_FORMAT_ETC2_R8G8B8A8_UNORM_BLOCK: return 4;
+    default: return 0;
   }
 }
 
@@ -252,10 +275,16 @@ Status validate(const detail::ContextState& context, const ToksvigMipGeneratorDe
     case RoughnessSource::engineImage: {
       const EngineImage& image = desc.roughnessImage;
       if (Status s = checkEngineImage(image, d + ".roughnessImage", desc.width, desc.height); !s) return s;
+      const uint32_t channels = roughnessChannels(image.format);
+      if (channels == 0)
+        return Status::error(ErrorCode::unsupportedFormat,
+                             d + ".roughnessImage.format = " + formatName(image.format) +
+                                 ": not a format glint reads roughness from (UNORM or float colour formats, "
+                                 "BC, ETC2 and EAC among them; not integer, SNORM, depth or stencil)");
       if (Status s = checkSampleable(context, image.format, d + ".roughnessImage.format"); !s) return s;
-      if (desc.roughnessChannel >= channelCount(image.format))
+      if (desc.roughnessChannel >= channels)
         return invalid(d + ".roughnessChannel = " + std::to_string(desc.roughnessChannel) + ": " +
-                       formatName(image.format) + " has " + std::to_string(channelCount(image.format)) + " channel(s)");
+                       formatName(image.format) + " has " + std::to_string(channels) + " channel(s)");
       break;
     }
     default: return invalid(d + ".roughness = " + std::to_string(uint32_t(desc.roughness)) + ": not a RoughnessSource");
@@ -281,11 +310,6 @@ Status validate(const detail::ContextState& context, const ToksvigMipGeneratorDe
 
 bool sameSubresource(const EngineImage& a, const EngineImage& b) {
   return a.image == b.image && a.mipLevel == b.mipLevel && a.arrayLayer == b.arrayLayer;
-}
-
-bool isOutputLayout(VkImageLayout layout) {
-  return layout == VK_IMAGE_LAYOUT_GENERAL || layout == VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL ||
-         layout == VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL || layout == VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
 }
 
 bool keepsContents(VkImageLayout layout) {
@@ -705,13 +729,10 @@ Status checkRecord(const ToksvigMipGeneratorDesc& desc, const ToksvigMipRecordDe
     if (record.roughnessAfter.stages == VK_PIPELINE_STAGE_2_NONE)
       return invalid(r + ".roughnessAfter.stages = 0: name the stages that use the roughness map next");
   }
-  if (!isOutputLayout(record.outputsAfter.layout))
-    return invalid(r + ".outputsAfter.layout = " + std::to_string(int(record.outputsAfter.layout)) +
-                   ": the outputs can be left in GENERAL, SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or "
-                   "TRANSFER_SRC_OPTIMAL");
-  // The next record's barrier waits on these stages before overwriting the outputs.
-  if (record.outputsAfter.stages == VK_PIPELINE_STAGE_2_NONE)
-    return invalid(r + ".outputsAfter.stages = 0: name the stages that read the outputs");
+  // The next record's barrier also waits on these stages before overwriting the outputs.
+  if (std::string problem = detail::readerStateProblem(record.outputsAfter, r + ".outputsAfter", "the outputs", true);
+      !problem.empty())
+    return invalid(problem);
   return {};
 }
 

@@ -179,13 +179,9 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
       desc.blendFormat != VK_FORMAT_R16G16B16A16_SFLOAT)
     return invalid("WaveSimDesc.blendFormat = " + std::to_string(desc.blendFormat) +
                    ": must be VK_FORMAT_UNDEFINED (none), VK_FORMAT_R16_SFLOAT or VK_FORMAT_R16G16B16A16_SFLOAT");
-  const VkImageLayout layout = desc.publishedState.layout;
-  if (layout != VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL && layout != VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL &&
-      layout != VK_IMAGE_LAYOUT_GENERAL)
-    return invalid("WaveSimDesc.publishedState.layout = " + std::to_string(layout) +
-                   ": must be SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or GENERAL");
-  if (desc.publishedState.stages == VK_PIPELINE_STAGE_2_NONE)
-    return invalid("WaveSimDesc.publishedState.stages = 0: name the stages that read the surface");
+  if (std::string problem = detail::readerStateProblem(desc.publishedState, "WaveSimDesc.publishedState", "the surface", false);
+      !problem.empty())
+    return invalid(problem);
   if (desc.substepsPerDispatch > gpu::kWaveMaxSubsteps)
     return invalid("WaveSimDesc.substepsPerDispatch = " + std::to_string(desc.substepsPerDispatch) +
                    ": must be from 0 (automatic) to " + std::to_string(gpu::kWaveMaxSubsteps));

@@ -16,6 +16,7 @@ find_path(GLINT_VOLK_SOURCE_DIR volk.c PATHS /usr/include REQUIRED)
 # the typeinfo of Catch2's interfaces, and glint-tests (RTTI off) ignores it.
 add_library(glint_test_runner OBJECT main.cpp)
 target_link_libraries(glint_test_runner PUBLIC Catch2::Catch2)
+target_compile_features(glint_test_runner PRIVATE cxx_std_20)  # it links no glint target to carry it
 target_compile_definitions(glint_test_runner PUBLIC CATCH_CONFIG_DISABLE_EXCEPTIONS)
 set(GLINT_TEST_RUNNER_OPTIONS -O0 -fno-exceptions)
 if(GLINT_SANITIZE)

@@ -325,8 +325,14 @@ TEST_CASE("bad SpecularLutDescs are errors that name the field", "[specular_lut]
   desc.finalState.layout = VK_IMAGE_LAYOUT_UNDEFINED;
   expectError(desc, "SpecularLutDesc.finalState.layout");
   desc = good;
+  desc.finalState.layout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;  // keeps the contents, but the table is no attachment
+  expectError(desc, "SpecularLutDesc.finalState.layout = 2: must be GENERAL");
+  desc = good;
   desc.finalState.stages = VK_PIPELINE_STAGE_2_NONE;
   expectError(desc, "SpecularLutDesc.finalState.stages");
+  desc = good;
+  desc.finalState = {VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT};  // no access
+  expectError(desc, "SpecularLutDesc.finalState.access = 0: name the accesses that read the table");
 }
 
 namespace {

@@ -515,6 +515,13 @@ TEST_CASE("bad descriptions are refused with the field and value named", "[toksv
   desc.roughnessImage.format = VK_FORMAT_R8G8_UNORM;
   desc.roughnessChannel = 2;
   expectError(desc, ErrorCode::invalidArgument, "has 2 channel(s)");
+  // Sampleable, but not through the float sampler the roughness is read with.
+  desc.roughnessImage.format = VK_FORMAT_R8_UINT;
+  desc.roughnessChannel = 0;
+  expectError(desc, ErrorCode::unsupportedFormat,
+              "roughnessImage.format = VkFormat 13: not a format glint reads roughness from");
+  desc.roughnessImage.format = VK_FORMAT_D32_SFLOAT;
+  expectError(desc, ErrorCode::unsupportedFormat, "not a format glint reads roughness from");
 
   // Record-time checks return before anything is recorded.
   Result<ToksvigMipGenerator> generator = ToksvigMipGenerator::create(context, good);
@@ -535,6 +542,9 @@ TEST_CASE("bad descriptions are refused with the field and value named", "[toksv
     record.outputsAfter = kSampledByCompute;
     record.outputsAfter.stages = VK_PIPELINE_STAGE_2_NONE;
     CHECK(generator->record(cmd, record).message().find("outputsAfter.stages = 0") != std::string::npos);
+    record.outputsAfter = kSampledByCompute;
+    record.outputsAfter.access = VK_ACCESS_2_NONE;
+    CHECK(generator->record(cmd, record).message().find("outputsAfter.access = 0") != std::string::npos);
   }));
   CHECK(generator->outputState().layout == VK_IMAGE_LAYOUT_UNDEFINED);  // nothing was recorded
 

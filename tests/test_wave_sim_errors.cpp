@@ -180,6 +180,12 @@ TEST_CASE("WaveSim rejects bad descriptions with messages that name the field an
   desc = {};
   desc.publishedState.layout = VK_IMAGE_LAYOUT_UNDEFINED;
   expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.publishedState.layout = 0"});
+  desc = {};
+  desc.publishedState = kTransferSource;  // the surface is handed out to be sampled, not copied
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.publishedState.layout = 6", "READ_ONLY_OPTIMAL"});
+  desc = {};
+  desc.publishedState.access = VK_ACCESS_2_NONE;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.publishedState.access = 0", "the surface"});
 
   // The largest grid the device allows is fine, in either direction.
   desc = {};

@@ -22,8 +22,9 @@ namespace glint {
 
 enum class MessageSeverity { info, warning, error };
 
-// Called for glint's own diagnostics (a substep cap reached, a clamped parameter, ...). Never for
-// errors that are also returned as a Status. May be called from any thread that calls into glint.
+// Called for glint's own diagnostics: today WaveSim's (its step rate raised for stability, k above 0.49
+// without damping, a frame that needed more than maxStepsPerFrame steps). Never for errors that are also
+// returned as a Status. May be called from any thread that calls into glint.
 using MessageCallback = void (*)(MessageSeverity severity, const char* message, void* userData);
 
 // What glint needs of a device. Enable at least these when you create yours.
@@ -72,7 +73,9 @@ struct ContextDesc {
   PFN_vkGetDeviceProcAddr getDeviceProcAddr = nullptr;
   // Optional: passed to every vkCreate*/vkAllocate*/vkDestroy*/vkFree* glint calls.
   const VkAllocationCallbacks* allocator = nullptr;
-  // Optional: used for every pipeline glint creates.
+  // Optional: used for every pipeline glint creates, from whichever thread creates a glint object, so
+  // not one created with VK_PIPELINE_CACHE_CREATE_EXTERNALLY_SYNCHRONIZED_BIT unless the engine creates
+  // glint objects (and its own pipelines from that cache) on one thread at a time.
   VkPipelineCache pipelineCache = VK_NULL_HANDLE;
   // Optional: glint's own diagnostics.
   MessageCallback messageCallback = nullptr;

@@ -65,12 +65,15 @@ struct SpecularLutDesc {
   // Texels per layer: 2 .. maxImageDimension2D each.
   uint32_t width = 128;
   uint32_t height = 128;
-  // VK_FORMAT_R16_SFLOAT (half the memory; fp16 rounding adds at most 2.4e-4) or VK_FORMAT_R32_SFLOAT.
+  // VK_FORMAT_R16_SFLOAT (half the memory; fp16 rounding adds at most 2.4e-4 where stores round to
+  // nearest, 4.9e-4 where they round toward zero, as lavapipe's do) or VK_FORMAT_R32_SFLOAT.
   VkFormat format = VK_FORMAT_R16_SFLOAT;
   SpecularLutLayout layout = SpecularLutLayout::warped;
-  // The state record() leaves the table in; its layout must not be UNDEFINED or PREINITIALIZED, and its
-  // stages must be ones the recording queue supports (the default, the fragment stage, needs a graphics
-  // queue; on a compute-only queue hand it out as kSampledByCompute or kTransferSource).
+  // The state record() leaves the table in: the layout and the stages and accesses of the engine's reads
+  // of it. The layout must be GENERAL, SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or TRANSFER_SRC_OPTIMAL;
+  // neither the stages nor the accesses may be empty, and the stages must be ones the recording queue
+  // supports (the default, the fragment stage, needs a graphics queue; on a compute-only queue hand it
+  // out as kSampledByCompute or kTransferSource).
   ImageState finalState = kSpecularLutSampledByFragment;
 };
 
@@ -95,7 +98,8 @@ class SpecularLutBaker {
   VkImage image() const;
   VkImageView view() const;
   VkSampler sampler() const;
-  // sampler(), view() and finalState.layout, ready for a VkWriteDescriptorSet.
+  // sampler(), view() and finalState.layout, ready for a VkWriteDescriptorSet of a sampled image (so not
+  // with finalState.layout = TRANSFER_SRC_OPTIMAL).
   VkDescriptorImageInfo descriptorImageInfo() const;
 
   const SpecularLutDesc& desc() const;

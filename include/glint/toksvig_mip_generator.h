@@ -32,8 +32,11 @@
 // What record() leaves to the engine to rebind: the compute pipeline, the push constants and every
 // compute descriptor set (glint binds its set 0 with its own pipeline layout, which disturbs the sets
 // bound with an incompatible one). It records outside a render pass; it never submits or waits.
-// Records must execute in the order they were recorded (the generator tracks its images' states
-// between records). Thread safety: externally synchronized, like every glint object.
+// Each command buffer a record() went into must be submitted, once and in record order: the generator
+// tracks its images' states, and which host texels it has uploaded, when it records, not when the GPU
+// runs the work (a record with empty hostPixels samples the upload an earlier record made). A command
+// buffer the engine drops after recording is still submitted, or the generator is made again.
+// Thread safety: externally synchronized, like every glint object.
 #pragma once
 
 #include <glint/context.h>
@@ -99,7 +102,8 @@ struct ToksvigMipGeneratorDesc {
 
   RoughnessSource roughness = RoughnessSource::none;
   float baseAlpha = 0.5f;  // RoughnessSource::constant: GGX alpha in [0, 1]
-  // RoughnessSource::engineImage: width x height, any color format the device can sample, except sRGB.
+  // RoughnessSource::engineImage: width x height, in a UNORM or float colour format the device can
+  // sample (BC, ETC2 and EAC included; not sRGB, integer, SNORM, depth or stencil: unsupportedFormat).
   EngineImage roughnessImage;
   uint32_t roughnessChannel = 0;  // engineImage: which channel (0..3) holds roughness (glTF: 1, green)
   RoughnessUnit roughnessUnit = RoughnessUnit::perceptual;  // of host and engine roughness maps
@@ -132,7 +136,8 @@ struct ToksvigMipRecordDesc {
   std::span<const float> hostRoughness;
 
   // The state every output image is left in (and that the engine reads it in until the next record):
-  // layout GENERAL, SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or TRANSFER_SRC_OPTIMAL.
+  // layout GENERAL, SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or TRANSFER_SRC_OPTIMAL, and the stages
+  // and accesses of those reads, neither empty.
   ImageState outputsAfter = kSampledByVertexAndFragment;
 };
 

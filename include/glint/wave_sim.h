@@ -136,7 +136,8 @@ struct WaveSimDesc {
   VkFormat blendFormat = VK_FORMAT_UNDEFINED;
 
   // The state record() leaves the published surface in: the layout and the stages and accesses of
-  // the engine's reads of it. The layout must be SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or GENERAL.
+  // the engine's reads of it. The layout must be SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL or GENERAL,
+  // and neither the stages nor the accesses may be empty.
   ImageState publishedState = kSampledByVertexAndFragment;
   // Per-frame host data (drops, bodies, uploads, the counter read-back) is ringed over this many
   // frames: 1..8.
@@ -157,11 +158,13 @@ struct WaveSimDesc {
   // also keeps a small grid's frame short on lavapipe, where each dispatch after a long draw starts
   // cold. GPUs are unmeasured.
   // Every boundary mode, obstacles, damping and disturbances work either way, and the results are the
-  // same bit for bit (tests/test_wave_blocking.cpp: tolerance 0): each cell is computed by the same
-  // operations in the same order, and cells beyond an edge are supplied by the edge rule (periodic: the
-  // wrapped cells themselves). A record of n steps takes ceil(n / limit) dispatches of nearly equal
-  // length. Only the pipelines a description needs are compiled: one step pipeline with blocking;
-  // without it, one with a sponge edge and two otherwise (with and without obstacles).
+  // same bit for bit on lavapipe (tests/test_wave_blocking.cpp: tolerance 0): each cell is computed by
+  // the same operations in the same order, and cells beyond an edge are supplied by the edge rule
+  // (periodic: the wrapped cells themselves). On a GPU the register strips match only to rounding
+  // where the driver fuses the multiply-adds their SPIR-V carries (WaveBlockedKernel above). A record
+  // of n steps takes ceil(n / limit) dispatches of nearly equal length. Only the pipelines a
+  // description needs are compiled: one step pipeline with blocking; without it, one with a sponge edge
+  // and two otherwise (with and without obstacles).
   uint32_t substepsPerDispatch = 0;
   // Which blocked kernel runs when substepsPerDispatch is 2..8 (unused otherwise, but still checked to
   // be one of the three values). sharedTiles with blocking on a device without 21168 bytes of compute
