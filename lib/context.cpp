@@ -203,6 +203,11 @@ Result<Context> Context::create(const ContextDesc& desc) {
   state->physicalDevice = desc.physicalDevice;
   state->device = desc.device;
   state->queueFamilyIndex = desc.queueFamilyIndex;
+  uint32_t familyCount = 0;
+  state->vk.vkGetPhysicalDeviceQueueFamilyProperties(desc.physicalDevice, &familyCount, nullptr);
+  std::vector<VkQueueFamilyProperties> families(familyCount);
+  state->vk.vkGetPhysicalDeviceQueueFamilyProperties(desc.physicalDevice, &familyCount, families.data());
+  state->queueFlags = families[desc.queueFamilyIndex].queueFlags;  // checkSupport checked the index
   state->allocator = desc.allocator;
   state->pipelineCache = desc.pipelineCache;
   state->messageCallback = desc.messageCallback;

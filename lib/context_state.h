@@ -15,6 +15,7 @@ struct ContextState {
   VkPhysicalDevice physicalDevice = VK_NULL_HANDLE;
   VkDevice device = VK_NULL_HANDLE;
   uint32_t queueFamilyIndex = 0;
+  VkQueueFlags queueFlags = 0;  // the family's: which stages its barriers may name
   const VkAllocationCallbacks* allocator = nullptr;
   VkPipelineCache pipelineCache = VK_NULL_HANDLE;
   MessageCallback messageCallback = nullptr;

@@ -17,14 +17,44 @@ inline VkImageSubresourceRange colorRange(uint32_t baseMip = 0, uint32_t mipCoun
   return {VK_IMAGE_ASPECT_COLOR_BIT, baseMip, mipCount, baseLayer, layerCount};
 }
 
+// The stages only a queue family with VK_QUEUE_GRAPHICS_BIT may name in a barrier (the Vulkan spec's
+// table of supported pipeline stages); glint's queue family always has compute, which covers the rest
+// that glint's callers name (compute, transfer, host, all commands, draw indirect).
+inline constexpr VkPipelineStageFlags2 kGraphicsOnlyStages =
+    VK_PIPELINE_STAGE_2_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
+    VK_PIPELINE_STAGE_2_TESSELLATION_CONTROL_SHADER_BIT | VK_PIPELINE_STAGE_2_TESSELLATION_EVALUATION_SHADER_BIT |
+    VK_PIPELINE_STAGE_2_GEOMETRY_SHADER_BIT | VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT |
+    VK_PIPELINE_STAGE_2_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT |
+    VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT |
+    VK_PIPELINE_STAGE_2_INDEX_INPUT_BIT | VK_PIPELINE_STAGE_2_VERTEX_ATTRIBUTE_INPUT_BIT |
+    VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT | VK_PIPELINE_STAGE_2_TRANSFORM_FEEDBACK_BIT_EXT |
+    VK_PIPELINE_STAGE_2_FRAGMENT_SHADING_RATE_ATTACHMENT_BIT_KHR | VK_PIPELINE_STAGE_2_FRAGMENT_DENSITY_PROCESS_BIT_EXT |
+    VK_PIPELINE_STAGE_2_TASK_SHADER_BIT_EXT | VK_PIPELINE_STAGE_2_MESH_SHADER_BIT_EXT;
+
+// Why glint's barriers cannot name `stages`, the stages of an ImageState handed over as `field`, on
+// its queue family (`family`, with `queueFlags`): graphics stages on a family without graphics (a
+// compute queue); empty when they can. The message names the family and the stages.
+std::string queueStagesProblem(VkPipelineStageFlags2 stages, std::string_view field, uint32_t family,
+                               VkQueueFlags queueFlags);
+
 // Why glint cannot hand one of its outputs, `image` ("the surface"), out in `state`, the layout, stages
 // and accesses of the engine's reads of it, as a message that starts with `field`; empty when it can.
 // The layout must be one the image can be read in: GENERAL, SHADER_READ_ONLY_OPTIMAL, READ_ONLY_OPTIMAL
 // and, with `transferSource`, TRANSFER_SRC_OPTIMAL. The stages and accesses must both be named: the
 // hand-out barrier orders glint's writes before those stages and makes them visible to those accesses,
 // so with either empty the engine's reads would race the writes.
+// The stages must also be ones glint's queue family can name (queueStagesProblem, given its
+// `family` and `queueFlags`).
 std::string readerStateProblem(const ImageState& state, std::string_view field, std::string_view image,
-                               bool transferSource);
+                               bool transferSource, uint32_t family, VkQueueFlags queueFlags);
+
+// Why glint cannot hand an engine image (`image`, "the normal map") back in `after`, the state of the
+// engine's next use, as a message that starts with `field`; empty when it can. glint held the image in
+// `heldLayout`. The layout must keep the contents; the stages must be named and be ones glint's queue
+// family can name; and when the layout changes, the accesses must be named too, since the transition
+// writes the image and only the named accesses see those writes.
+std::string handBackProblem(const ImageState& after, VkImageLayout heldLayout, std::string_view field,
+                            std::string_view image, uint32_t family, VkQueueFlags queueFlags);
 
 // A barrier from the state `from` (what last touched the image) to `to` (what touches it next).
 // from.layout = UNDEFINED discards the contents.

@@ -689,8 +689,8 @@ Result<ToksvigMipGenerator> ToksvigMipGenerator::create(Context& context, const 
 
 namespace {
 
-Status checkRecord(const ToksvigMipGeneratorDesc& desc, const ToksvigMipRecordDesc& record, bool sourceUploaded,
-                   bool roughnessUploaded) {
+Status checkRecord(const detail::ContextState& context, const ToksvigMipGeneratorDesc& desc,
+                   const ToksvigMipRecordDesc& record, bool sourceUploaded, bool roughnessUploaded) {
   const std::string r = "ToksvigMipRecordDesc";
   const size_t texels = size_t(desc.width) * desc.height;
   if (desc.source == MipSource::host) {
@@ -705,12 +705,14 @@ Status checkRecord(const ToksvigMipGeneratorDesc& desc, const ToksvigMipRecordDe
     if (!keepsContents(record.sourceBefore.layout))
       return invalid(r + ".sourceBefore.layout = " + std::to_string(int(record.sourceBefore.layout)) +
                      ": the normal map would be discarded (give the layout it is in)");
-    if (!keepsContents(record.sourceAfter.layout))
-      return invalid(r + ".sourceAfter.layout = " + std::to_string(int(record.sourceAfter.layout)) +
-                     ": not a layout to hand an image back in");
-    // A barrier to no stage would order the hand-back before nothing the engine does next.
-    if (record.sourceAfter.stages == VK_PIPELINE_STAGE_2_NONE)
-      return invalid(r + ".sourceAfter.stages = 0: name the stages that use the normal map next");
+    if (std::string problem = detail::queueStagesProblem(record.sourceBefore.stages, r + ".sourceBefore",
+                                                         context.queueFamilyIndex, context.queueFlags);
+        !problem.empty())
+      return invalid(problem);
+    if (std::string problem = detail::handBackProblem(record.sourceAfter, kSampled.layout, r + ".sourceAfter",
+                                                      "the normal map", context.queueFamilyIndex, context.queueFlags);
+        !problem.empty())
+      return invalid(problem);
   }
   if (desc.roughness == RoughnessSource::host) {
     if (record.hostRoughness.empty() && !roughnessUploaded)
@@ -723,14 +725,18 @@ Status checkRecord(const ToksvigMipGeneratorDesc& desc, const ToksvigMipRecordDe
     if (!keepsContents(record.roughnessBefore.layout))
       return invalid(r + ".roughnessBefore.layout = " + std::to_string(int(record.roughnessBefore.layout)) +
                      ": the roughness map would be discarded (give the layout it is in)");
-    if (!keepsContents(record.roughnessAfter.layout))
-      return invalid(r + ".roughnessAfter.layout = " + std::to_string(int(record.roughnessAfter.layout)) +
-                     ": not a layout to hand an image back in");
-    if (record.roughnessAfter.stages == VK_PIPELINE_STAGE_2_NONE)
-      return invalid(r + ".roughnessAfter.stages = 0: name the stages that use the roughness map next");
+    if (std::string problem = detail::queueStagesProblem(record.roughnessBefore.stages, r + ".roughnessBefore",
+                                                         context.queueFamilyIndex, context.queueFlags);
+        !problem.empty())
+      return invalid(problem);
+    if (std::string problem = detail::handBackProblem(record.roughnessAfter, kSampled.layout, r + ".roughnessAfter",
+                                                      "the roughness map", context.queueFamilyIndex, context.queueFlags);
+        !problem.empty())
+      return invalid(problem);
   }
   // The next record's barrier also waits on these stages before overwriting the outputs.
-  if (std::string problem = detail::readerStateProblem(record.outputsAfter, r + ".outputsAfter", "the outputs", true);
+  if (std::string problem = detail::readerStateProblem(record.outputsAfter, r + ".outputsAfter", "the outputs", true,
+                                                       context.queueFamilyIndex, context.queueFlags);
       !problem.empty())
     return invalid(problem);
   return {};
@@ -823,7 +829,7 @@ void ToksvigMipGenerator::State::recordPerLevel(VkCommandBuffer cmd) {
 Status ToksvigMipGenerator::record(VkCommandBuffer cmd, const ToksvigMipRecordDesc& record) {
   State& s = *state_;
   if (cmd == VK_NULL_HANDLE) return invalid("ToksvigMipGenerator::record: cmd is VK_NULL_HANDLE");
-  if (Status status = checkRecord(s.desc, record, s.hostSourceUploaded, s.hostRoughnessUploaded); !status)
+  if (Status status = checkRecord(*s.context, s.desc, record, s.hostSourceUploaded, s.hostRoughnessUploaded); !status)
     return status;
   const detail::VulkanFunctions& vk = s.context->vk;
 

@@ -179,9 +179,15 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
       desc.blendFormat != VK_FORMAT_R16G16B16A16_SFLOAT)
     return invalid("WaveSimDesc.blendFormat = " + std::to_string(desc.blendFormat) +
                    ": must be VK_FORMAT_UNDEFINED (none), VK_FORMAT_R16_SFLOAT or VK_FORMAT_R16G16B16A16_SFLOAT");
-  if (std::string problem = detail::readerStateProblem(desc.publishedState, "WaveSimDesc.publishedState", "the surface", false);
+  if (std::string problem = detail::readerStateProblem(desc.publishedState, "WaveSimDesc.publishedState", "the surface",
+                                                       false, context.queueFamilyIndex, context.queueFlags);
       !problem.empty())
     return invalid(problem);
+  // glint waits for the engine's draws into the blend target (COLOR_ATTACHMENT_OUTPUT) on its queue.
+  if (desc.blendFormat != VK_FORMAT_UNDEFINED && (context.queueFlags & VK_QUEUE_GRAPHICS_BIT) == 0)
+    return invalid("WaveSimDesc.blendFormat = " + std::to_string(desc.blendFormat) +
+                   ": the blend target is drawn into, and queue family " + std::to_string(context.queueFamilyIndex) +
+                   ", glint's (ContextDesc.queueFamilyIndex), has no graphics");
   if (desc.substepsPerDispatch > gpu::kWaveMaxSubsteps)
     return invalid("WaveSimDesc.substepsPerDispatch = " + std::to_string(desc.substepsPerDispatch) +
                    ": must be from 0 (automatic) to " + std::to_string(gpu::kWaveMaxSubsteps));
@@ -1196,6 +1202,11 @@ Status WaveSim::recordObstacleCopy(VkCommandBuffer cmd, const WaveObstacleImage&
   // before nothing the engine does next.
   if (source.state.stages == VK_PIPELINE_STAGE_2_NONE)
     return invalid("WaveObstacleImage.state.stages = 0: name the stages that wrote the mask and that use it next");
+  if (std::string problem = detail::handBackProblem(source.state, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                                    "WaveObstacleImage.state", "the mask", s.context->queueFamilyIndex,
+                                                    s.context->queueFlags);
+      !problem.empty())
+    return invalid(problem);
 
   const detail::VulkanFunctions& vk = s.context->vk;
   const VkImageSubresourceRange sourceRange = detail::colorRange(source.mipLevel, 1, source.arrayLayer, 1);

@@ -1,5 +1,7 @@
 #include "gpu.h"
 
+#include "context_state.h"
+
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -97,6 +99,12 @@ uint32_t ToleratedMessages::seen() const {
   std::lock_guard lock(g_mutex);
   return g_toleratedSeen;
 }
+
+ComputeOnlyQueue::ComputeOnlyQueue() : realFlags_(context().state().queueFlags) {
+  context().state().queueFlags = VK_QUEUE_COMPUTE_BIT | VK_QUEUE_TRANSFER_BIT;
+}
+
+ComputeOnlyQueue::~ComputeOnlyQueue() { context().state().queueFlags = realFlags_; }
 
 // Destroys the device before static destruction ends, so the layer can report leaks while it still
 // can; called by the test main after the run.

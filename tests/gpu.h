@@ -48,6 +48,21 @@ class ToleratedMessages {
   uint32_t seen() const;
 };
 
+// While one lives, context() takes its queue family for a compute-only one (VK_QUEUE_COMPUTE_BIT and
+// VK_QUEUE_TRANSFER_BIT, what a GPU's async compute family has): lavapipe has a single family, with
+// graphics, and glint consults the flags only to refuse what such a family's barriers cannot name. For
+// tests of those refusals only; nothing may be recorded while one lives.
+class ComputeOnlyQueue {
+ public:
+  ComputeOnlyQueue();
+  ~ComputeOnlyQueue();
+  ComputeOnlyQueue(const ComputeOnlyQueue&) = delete;
+  ComputeOnlyQueue& operator=(const ComputeOnlyQueue&) = delete;
+
+ private:
+  uint32_t realFlags_ = 0;
+};
+
 }  // namespace glint::test
 
 // Asserts that a Status or Result succeeded, printing its message when it did not.

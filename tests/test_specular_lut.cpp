@@ -333,6 +333,12 @@ TEST_CASE("bad SpecularLutDescs are errors that name the field", "[specular_lut]
   desc = good;
   desc.finalState = {VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT};  // no access
   expectError(desc, "SpecularLutDesc.finalState.access = 0: name the accesses that read the table");
+  desc = good;
+  desc.finalState = kSpecularLutSampledByFragment;  // the default
+  {
+    test::ComputeOnlyQueue computeOnly;
+    expectError(desc, "SpecularLutDesc.finalState.stages = 0x80: names graphics stages (0x80)");
+  }
 }
 
 namespace {

@@ -561,6 +561,21 @@ TEST_CASE("bad descriptions are refused with the field and value named", "[toksv
     record.sourceAfter = kSampledByCompute;
     record.sourceAfter.stages = VK_PIPELINE_STAGE_2_NONE;
     CHECK(fromImage->record(cmd, record).message().find("sourceAfter.stages = 0") != std::string::npos);
+    // Handed back in another layout with no access named: that transition is a write no one would see.
+    record.sourceAfter = {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE};
+    CHECK(fromImage->record(cmd, record).message().find("sourceAfter.access = 0: glint moves the normal map from layout 5 to 1") !=
+          std::string::npos);
+    test::ComputeOnlyQueue computeOnly;  // nothing below is recorded
+    record.sourceAfter = kSampledByCompute;
+    record.sourceBefore = kSampledByVertexAndFragment;
+    CHECK(fromImage->record(cmd, record).message().find("sourceBefore.stages = 0x88: names graphics stages") !=
+          std::string::npos);
+    record.sourceBefore = kSampledByCompute;
+    record.sourceAfter = kSampledByVertexAndFragment;
+    CHECK(fromImage->record(cmd, record).message().find("sourceAfter.stages = 0x88") != std::string::npos);
+    record.sourceAfter = kSampledByCompute;
+    record.outputsAfter = kSampledByVertexAndFragment;
+    CHECK(fromImage->record(cmd, record).message().find("outputsAfter.stages = 0x88") != std::string::npos);
   }));
   desc = good;
   desc.roughness = RoughnessSource::engineImage;
@@ -575,6 +590,9 @@ TEST_CASE("bad descriptions are refused with the field and value named", "[toksv
     record.roughnessAfter = kSampledByCompute;
     record.roughnessAfter.stages = VK_PIPELINE_STAGE_2_NONE;
     CHECK(withRoughness->record(cmd, record).message().find("roughnessAfter.stages = 0") != std::string::npos);
+    record.roughnessAfter = {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE};
+    CHECK(withRoughness->record(cmd, record).message().find("roughnessAfter.access = 0: glint moves the roughness map") !=
+          std::string::npos);
   }));
   CHECK(withRoughness->outputState().layout == VK_IMAGE_LAYOUT_UNDEFINED);  // nothing was recorded
   withRoughness = Status::error(ErrorCode::invalidArgument, "destroyed");
@@ -616,6 +634,9 @@ TEST_CASE("an engine image comes in and goes back in various states with synchro
       {computeWritten, computeWritten, kTransferSource},
       {kSampledByVertexAndFragment, kTransferSource, {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_SHADER_STORAGE_READ_BIT}},
       {kSampledByCompute, kSampledByCompute, kSampledByCompute},
+      // Handed back in the layout glint sampled it in, to reads: no access need be named.
+      {kSampledByCompute, {VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT, VK_ACCESS_2_NONE},
+       kSampledByCompute},
   };
   for (MipPath path : {MipPath::singlePass, MipPath::perLevel}) {
     ToksvigMipGeneratorDesc desc = hostDesc(size.width, size.height, NormalEncoding::rgba8Unorm, path);

@@ -194,6 +194,21 @@ TEST_CASE("WaveSim rejects bad descriptions with messages that name the field an
   GLINT_REQUIRE_OK(WaveSim::create(test::context(), desc));
 }
 
+TEST_CASE("on a compute-only queue family, graphics stages and the blend target are refused by name", "[wave][errors]") {
+  test::GpuTest gpu;
+  test::ComputeOnlyQueue computeOnly;
+  const uint32_t family = test::context().queueFamilyIndex();
+  WaveSimDesc desc;  // publishedState: sampled by the vertex and fragment stages
+  expectError(desc, ErrorCode::invalidArgument,
+              {"WaveSimDesc.publishedState.stages = 0x88", "graphics stages (0x88)",
+               ("queue family " + std::to_string(family) + ", glint's").c_str(), "kSampledByCompute"});
+  desc.publishedState.stages |= VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT;  // one graphics stage is enough
+  expectError(desc, ErrorCode::invalidArgument, {"graphics stages (0x88)"});
+  desc.publishedState = kSampledByCompute;
+  desc.blendFormat = VK_FORMAT_R16_SFLOAT;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.blendFormat = 76", "drawn into", "has no graphics"});
+}
+
 TEST_CASE("WaveSim's blocked kernel: a bad value is named, and the shared tiles need their shared memory", "[wave][errors]") {
   test::GpuTest gpu;
   WaveSimDesc desc;
@@ -386,6 +401,16 @@ TEST_CASE("WaveSim rejects bad calls: masks, drops, bodies and states that do no
   image.state = kTransferSource;
   image.state.stages = VK_PIPELINE_STAGE_2_NONE;  // handed back to no stage
   expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.state.stages = 0"});
+  // Handed back from TRANSFER_SRC_OPTIMAL to GENERAL: that transition is a write no access would see.
+  image.state = {VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, VK_ACCESS_2_NONE};
+  expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image), {"WaveObstacleImage.state.access = 0", "from layout 6 to 1"});
+  {
+    test::ComputeOnlyQueue computeOnly;
+    image.state = {VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_PIPELINE_STAGE_2_FRAGMENT_SHADER_BIT,
+                   VK_ACCESS_2_SHADER_SAMPLED_READ_BIT};
+    expectError(sim.recordObstacleCopy(VK_NULL_HANDLE, image),
+                {"WaveObstacleImage.state.stages = 0x80", "graphics stages (0x80)", "has no graphics"});
+  }
 
   // The object still works after all that: the two queued drops land.
   GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { CHECK(sim.record(cmd, kNaN) == 0); }));

@@ -59,7 +59,9 @@ struct ContextDesc {
   // are VK_SHARING_MODE_EXCLUSIVE and its barriers do no queue-family ownership transfer, so the
   // engine's passes that use them run on this family too. The default hand-over states
   // (kSampledByVertexAndFragment) name graphics stages, which only a family with graphics may wait on:
-  // with a compute-only family, hand glint states that name compute stages (kSampledByCompute).
+  // with a compute-only family, hand glint states that name compute stages (kSampledByCompute). glint
+  // refuses, by name, a state that names graphics stages there, and a WaveSim blend target (it waits
+  // for the engine's draws).
   uint32_t queueFamilyIndex = 0;
   // The API version the instance was created with (VkApplicationInfo::apiVersion): at least 1.3.
   uint32_t apiVersion = 0;

@@ -3,7 +3,10 @@
 // Every image that crosses glint's API (handed in by the engine or handed out by glint) travels with
 // an ImageState: the layout it is in, and the stages and accesses of the work that last touched it
 // (when handed in) or that will next touch it (when handed out). glint records the barriers between
-// those and its own work; the engine needs no barrier of its own around a glint call.
+// those and its own work; the engine needs no barrier of its own around a glint call. The stages must
+// be ones the queue family of glint's Context can name (no graphics stages on a compute-only family).
+// When glint hands an engine image back in a layout other than the one it held the image in, the
+// accesses must be named too: the layout transition is a write, and only those accesses see it.
 #pragma once
 
 #include <vulkan/vulkan_core.h>
