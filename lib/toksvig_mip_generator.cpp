@@ -689,6 +689,24 @@ Result<ToksvigMipGenerator> ToksvigMipGenerator::create(Context& context, const 
 
 namespace {
 
+// An engine image's hand-over around a record (`field` + "Before" / "After"): it comes in with its
+// contents, and goes back as handBackProblem allows; glint holds it in kSampled between.
+Status checkHandOver(const detail::ContextState& context, const ImageState& before, const ImageState& after,
+                     const std::string& field, std::string_view image) {
+  if (!keepsContents(before.layout))
+    return invalid(field + "Before.layout = " + std::to_string(int(before.layout)) + ": " + std::string(image) +
+                   " would be discarded (give the layout it is in)");
+  if (std::string problem = detail::queueStagesProblem(before.stages, field + "Before", context.queueFamilyIndex,
+                                                       context.queueFlags);
+      !problem.empty())
+    return invalid(problem);
+  if (std::string problem = detail::handBackProblem(after, kSampled.layout, field + "After", image,
+                                                    context.queueFamilyIndex, context.queueFlags);
+      !problem.empty())
+    return invalid(problem);
+  return {};
+}
+
 Status checkRecord(const detail::ContextState& context, const ToksvigMipGeneratorDesc& desc,
                    const ToksvigMipRecordDesc& record, bool sourceUploaded, bool roughnessUploaded) {
   const std::string r = "ToksvigMipRecordDesc";
@@ -702,17 +720,8 @@ Status checkRecord(const detail::ContextState& context, const ToksvigMipGenerato
                      sizeText(desc.width, desc.height) + " texels of " + toString(desc.decoding.encoding) + " take " +
                      std::to_string(bytes));
   } else {
-    if (!keepsContents(record.sourceBefore.layout))
-      return invalid(r + ".sourceBefore.layout = " + std::to_string(int(record.sourceBefore.layout)) +
-                     ": the normal map would be discarded (give the layout it is in)");
-    if (std::string problem = detail::queueStagesProblem(record.sourceBefore.stages, r + ".sourceBefore",
-                                                         context.queueFamilyIndex, context.queueFlags);
-        !problem.empty())
-      return invalid(problem);
-    if (std::string problem = detail::handBackProblem(record.sourceAfter, kSampled.layout, r + ".sourceAfter",
-                                                      "the normal map", context.queueFamilyIndex, context.queueFlags);
-        !problem.empty())
-      return invalid(problem);
+    if (Status s = checkHandOver(context, record.sourceBefore, record.sourceAfter, r + ".source", "the normal map"); !s)
+      return s;
   }
   if (desc.roughness == RoughnessSource::host) {
     if (record.hostRoughness.empty() && !roughnessUploaded)
@@ -722,17 +731,10 @@ Status checkRecord(const detail::ContextState& context, const ToksvigMipGenerato
                      sizeText(desc.width, desc.height) + " texels");
   } else if (desc.roughness == RoughnessSource::engineImage &&
              !(desc.source == MipSource::engineImage && sameSubresource(desc.roughnessImage, desc.sourceImage))) {
-    if (!keepsContents(record.roughnessBefore.layout))
-      return invalid(r + ".roughnessBefore.layout = " + std::to_string(int(record.roughnessBefore.layout)) +
-                     ": the roughness map would be discarded (give the layout it is in)");
-    if (std::string problem = detail::queueStagesProblem(record.roughnessBefore.stages, r + ".roughnessBefore",
-                                                         context.queueFamilyIndex, context.queueFlags);
-        !problem.empty())
-      return invalid(problem);
-    if (std::string problem = detail::handBackProblem(record.roughnessAfter, kSampled.layout, r + ".roughnessAfter",
-                                                      "the roughness map", context.queueFamilyIndex, context.queueFlags);
-        !problem.empty())
-      return invalid(problem);
+    if (Status s = checkHandOver(context, record.roughnessBefore, record.roughnessAfter, r + ".roughness",
+                                 "the roughness map");
+        !s)
+      return s;
   }
   // The next record's barrier also waits on these stages before overwriting the outputs.
   if (std::string problem = detail::readerStateProblem(record.outputsAfter, r + ".outputsAfter", "the outputs", true,
