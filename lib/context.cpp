@@ -112,7 +112,9 @@ EnabledFeatures enabledFeatures(const VkDeviceCreateInfo& info) {
 Status missing(const std::string& text) { return Status::error(ErrorCode::missingFeature, text); }
 
 // Checks what a physical device supports (not what was enabled). `table` holds instance functions.
-Status checkSupport(const detail::VulkanFunctions& vk, VkPhysicalDevice physicalDevice, uint32_t queueFamilyIndex) {
+// `queueFlags`, when given, receives the queue family's flags.
+Status checkSupport(const detail::VulkanFunctions& vk, VkPhysicalDevice physicalDevice, uint32_t queueFamilyIndex,
+                    VkQueueFlags* queueFlags = nullptr) {
   VkPhysicalDeviceProperties properties{};
   vk.vkGetPhysicalDeviceProperties(physicalDevice, &properties);
   if (properties.apiVersion < VK_API_VERSION_1_3)
@@ -146,6 +148,7 @@ Status checkSupport(const detail::VulkanFunctions& vk, VkPhysicalDevice physical
                                                          " queue families");
   if (!(families[queueFamilyIndex].queueFlags & VK_QUEUE_COMPUTE_BIT))
     return missing("queue family " + std::to_string(queueFamilyIndex) + " has no compute support");
+  if (queueFlags != nullptr) *queueFlags = families[queueFamilyIndex].queueFlags;
   return {};
 }
 
@@ -178,7 +181,8 @@ Result<Context> Context::create(const ContextDesc& desc) {
   auto state = std::make_unique<detail::ContextState>();
   if (const char* name = detail::loadInstanceFunctions(state->vk, desc.getInstanceProcAddr, desc.instance))
     return missing(std::string("ContextDesc.getInstanceProcAddr returned null for ") + name);
-  if (Status supported = checkSupport(state->vk, desc.physicalDevice, desc.queueFamilyIndex); !supported)
+  if (Status supported = checkSupport(state->vk, desc.physicalDevice, desc.queueFamilyIndex, &state->queueFlags);
+      !supported)
     return Status::error(supported.code(), "ContextDesc: " + supported.message());
 
   const EnabledFeatures enabled = enabledFeatures(*desc.deviceCreateInfo);
@@ -203,11 +207,6 @@ Result<Context> Context::create(const ContextDesc& desc) {
   state->physicalDevice = desc.physicalDevice;
   state->device = desc.device;
   state->queueFamilyIndex = desc.queueFamilyIndex;
-  uint32_t familyCount = 0;
-  state->vk.vkGetPhysicalDeviceQueueFamilyProperties(desc.physicalDevice, &familyCount, nullptr);
-  std::vector<VkQueueFamilyProperties> families(familyCount);
-  state->vk.vkGetPhysicalDeviceQueueFamilyProperties(desc.physicalDevice, &familyCount, families.data());
-  state->queueFlags = families[desc.queueFamilyIndex].queueFlags;  // checkSupport checked the index
   state->allocator = desc.allocator;
   state->pipelineCache = desc.pipelineCache;
   state->messageCallback = desc.messageCallback;

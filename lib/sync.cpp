@@ -41,7 +41,7 @@ std::string handBackProblem(const ImageState& after, VkImageLayout heldLayout, s
                             std::string_view image, uint32_t family, VkQueueFlags queueFlags) {
   const std::string name(field);
   if (after.layout == VK_IMAGE_LAYOUT_UNDEFINED || after.layout == VK_IMAGE_LAYOUT_PREINITIALIZED)
-    return name + ".layout = " + std::to_string(int(after.layout)) + ": not a layout to hand an image back in";
+    return name + ".layout = " + std::to_string(int(after.layout)) + ": it holds no contents in that layout (give the one it is in and is used in next)";
   // A barrier to no stage would order the hand-back before nothing the engine does next.
   if (after.stages == VK_PIPELINE_STAGE_2_NONE)
     return name + ".stages = 0: name the stages that use " + std::string(image) + " next";

@@ -18,8 +18,10 @@ inline VkImageSubresourceRange colorRange(uint32_t baseMip = 0, uint32_t mipCoun
 }
 
 // The stages only a queue family with VK_QUEUE_GRAPHICS_BIT may name in a barrier (the Vulkan spec's
-// table of supported pipeline stages); glint's queue family always has compute, which covers the rest
-// that glint's callers name (compute, transfer, host, all commands, draw indirect).
+// table of supported pipeline stages), in core and the KHR and EXT extensions (vendor stages are not
+// checked); glint's queue family always has compute, which covers the rest that glint's callers name
+// (compute, transfer, host, all commands, draw indirect, conditional rendering). Video and optical-flow
+// stages belong to queue families glint cannot run on.
 inline constexpr VkPipelineStageFlags2 kGraphicsOnlyStages =
     VK_PIPELINE_STAGE_2_VERTEX_INPUT_BIT | VK_PIPELINE_STAGE_2_VERTEX_SHADER_BIT |
     VK_PIPELINE_STAGE_2_TESSELLATION_CONTROL_SHADER_BIT | VK_PIPELINE_STAGE_2_TESSELLATION_EVALUATION_SHADER_BIT |

@@ -70,6 +70,8 @@ std::string formatName(VkFormat format) {
 }
 
 bool isSrgb(VkFormat format) {
+  if (format >= VK_FORMAT_ASTC_4x4_UNORM_BLOCK && format <= VK_FORMAT_ASTC_12x12_SRGB_BLOCK)
+    return (format - VK_FORMAT_ASTC_4x4_UNORM_BLOCK) % 2 == 1;  // UNORM and SRGB alternate
   switch (format) {
     case VK_FORMAT_R8_SRGB:
     case VK_FORMAT_R8G8_SRGB:
@@ -92,9 +94,13 @@ bool isSrgb(VkFormat format) {
 
 // The channels of a format glint reads a roughness map from, 0 for any other: the UNORM and float
 // colour formats, which the shader's float sampler reads as they are (not the integer formats, which it
-// cannot read, nor SNORM, nor depth), the ones sRGB decoding would not bend (checkEngineImage refuses
-// sRGB with its own message).
+// cannot read, nor SNORM, nor depth or stencil, nor A8, whose one channel is alpha), the ones sRGB
+// decoding would not bend (checkEngineImage refuses sRGB with its own message). Whether the device can
+// sample one is checkSampleable's question.
 uint32_t roughnessChannels(VkFormat format) {
+  if (format >= VK_FORMAT_ASTC_4x4_UNORM_BLOCK && format <= VK_FORMAT_ASTC_12x12_SRGB_BLOCK)
+    return (format - VK_FORMAT_ASTC_4x4_UNORM_BLOCK) % 2 == 0 ? 4 : 0;  // UNORM and SRGB alternate
+  if (format >= VK_FORMAT_ASTC_4x4_SFLOAT_BLOCK && format <= VK_FORMAT_ASTC_12x12_SFLOAT_BLOCK) return 4;
   switch (format) {
     case VK_FORMAT_R8_UNORM:
     case VK_FORMAT_R16_UNORM:
@@ -102,17 +108,33 @@ uint32_t roughnessChannels(VkFormat format) {
     case VK_FORMAT_R32_SFLOAT:
     case VK_FORMAT_BC4_UNORM_BLOCK:
     case VK_FORMAT_EAC_R11_UNORM_BLOCK: return 1;
+    case VK_FORMAT_R4G4_UNORM_PACK8:
     case VK_FORMAT_R8G8_UNORM:
     case VK_FORMAT_R16G16_UNORM:
     case VK_FORMAT_R16G16_SFLOAT:
     case VK_FORMAT_R32G32_SFLOAT:
     case VK_FORMAT_BC5_UNORM_BLOCK:
     case VK_FORMAT_EAC_R11G11_UNORM_BLOCK: return 2;
+    case VK_FORMAT_R5G6B5_UNORM_PACK16:
+    case VK_FORMAT_B5G6R5_UNORM_PACK16:
     case VK_FORMAT_R8G8B8_UNORM:
     case VK_FORMAT_B8G8R8_UNORM:
+    case VK_FORMAT_R16G16B16_UNORM:
+    case VK_FORMAT_R16G16B16_SFLOAT:
+    case VK_FORMAT_R32G32B32_SFLOAT:
     case VK_FORMAT_B10G11R11_UFLOAT_PACK32:
+    case VK_FORMAT_E5B9G9R9_UFLOAT_PACK32:
     case VK_FORMAT_BC1_RGB_UNORM_BLOCK:
+    case VK_FORMAT_BC6H_UFLOAT_BLOCK:
+    case VK_FORMAT_BC6H_SFLOAT_BLOCK:
     case VK_FORMAT_ETC2_R8G8B8_UNORM_BLOCK: return 3;
+    case VK_FORMAT_R4G4B4A4_UNORM_PACK16:
+    case VK_FORMAT_B4G4R4A4_UNORM_PACK16:
+    case VK_FORMAT_A4R4G4B4_UNORM_PACK16:
+    case VK_FORMAT_A4B4G4R4_UNORM_PACK16:
+    case VK_FORMAT_R5G5B5A1_UNORM_PACK16:
+    case VK_FORMAT_B5G5R5A1_UNORM_PACK16:
+    case VK_FORMAT_A1R5G5B5_UNORM_PACK16:
     case VK_FORMAT_R8G8B8A8_UNORM:
     case VK_FORMAT_B8G8R8A8_UNORM:
     case VK_FORMAT_A8B8G8R8_UNORM_PACK32:
@@ -280,7 +302,7 @@ Status validate(const detail::ContextState& context, const ToksvigMipGeneratorDe
         return Status::error(ErrorCode::unsupportedFormat,
                              d + ".roughnessImage.format = " + formatName(image.format) +
                                  ": not a format glint reads roughness from (UNORM or float colour formats, "
-                                 "BC, ETC2 and EAC among them; not integer, SNORM, depth or stencil)");
+                                 "BC, ETC2, EAC and ASTC among them; not integer, SNORM, depth or stencil)");
       if (Status s = checkSampleable(context, image.format, d + ".roughnessImage.format"); !s) return s;
       if (desc.roughnessChannel >= channels)
         return invalid(d + ".roughnessChannel = " + std::to_string(desc.roughnessChannel) + ": " +

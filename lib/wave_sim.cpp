@@ -1195,13 +1195,7 @@ Status WaveSim::recordObstacleCopy(VkCommandBuffer cmd, const WaveObstacleImage&
     return invalid("WaveObstacleImage: a mask of " + std::to_string(source.width) + " x " +
                    std::to_string(source.height) + "; the grid is " + std::to_string(s.desc.width) + " x " +
                    std::to_string(s.desc.height));
-  if (source.state.layout == VK_IMAGE_LAYOUT_UNDEFINED || source.state.layout == VK_IMAGE_LAYOUT_PREINITIALIZED)
-    return invalid("WaveObstacleImage.state.layout = " + std::to_string(source.state.layout) +
-                   ": the image holds no defined contents in that layout");
-  // The image is handed back in the same state, and a barrier to no stage orders its layout change
-  // before nothing the engine does next.
-  if (source.state.stages == VK_PIPELINE_STAGE_2_NONE)
-    return invalid("WaveObstacleImage.state.stages = 0: name the stages that wrote the mask and that use it next");
+  // The image is handed back in the state it came in (copied from in TRANSFER_SRC_OPTIMAL between).
   if (std::string problem = detail::handBackProblem(source.state, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
                                                     "WaveObstacleImage.state", "the mask", s.context->queueFamilyIndex,
                                                     s.context->queueFlags);

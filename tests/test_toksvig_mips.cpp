@@ -522,6 +522,24 @@ TEST_CASE("bad descriptions are refused with the field and value named", "[toksv
               "roughnessImage.format = VkFormat 13: not a format glint reads roughness from");
   desc.roughnessImage.format = VK_FORMAT_D32_SFLOAT;
   expectError(desc, ErrorCode::unsupportedFormat, "not a format glint reads roughness from");
+  // Formats glint reads, with their channel counts (the channel check comes after the device's own).
+  desc.roughnessChannel = 3;
+  for (VkFormat format : {VK_FORMAT_B10G11R11_UFLOAT_PACK32, VK_FORMAT_E5B9G9R9_UFLOAT_PACK32}) {
+    desc.roughnessImage.format = format;
+    expectError(desc, ErrorCode::invalidArgument, "has 3 channel(s)");
+  }
+  desc.roughnessImage.format = VK_FORMAT_ASTC_6x6_SRGB_BLOCK;
+  expectError(desc, ErrorCode::unsupportedFormat, "sRGB");
+  desc.roughnessImage.format = VK_FORMAT_ASTC_6x6_UNORM_BLOCK;  // read as 4 channels, if the device samples it
+  desc.roughnessChannel = 4;
+  {
+    Result<ToksvigMipGenerator> astc = ToksvigMipGenerator::create(context, desc);
+    REQUIRE_FALSE(astc.ok());
+    INFO(astc.message());
+    CHECK(astc.message().find("not a format glint reads roughness from") == std::string::npos);
+    CHECK((astc.message().find("has 4 channel(s)") != std::string::npos ||
+           astc.message().find("cannot sample") != std::string::npos));
+  }
 
   // Record-time checks return before anything is recorded.
   Result<ToksvigMipGenerator> generator = ToksvigMipGenerator::create(context, good);
@@ -592,6 +610,12 @@ TEST_CASE("bad descriptions are refused with the field and value named", "[toksv
     CHECK(withRoughness->record(cmd, record).message().find("roughnessAfter.stages = 0") != std::string::npos);
     record.roughnessAfter = {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_PIPELINE_STAGE_2_COPY_BIT, VK_ACCESS_2_NONE};
     CHECK(withRoughness->record(cmd, record).message().find("roughnessAfter.access = 0: glint moves the roughness map") !=
+          std::string::npos);
+    test::ComputeOnlyQueue computeOnly;  // nothing below is recorded
+    record.roughnessAfter = kSampledByCompute;
+    record.roughnessBefore = {VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_PIPELINE_STAGE_2_COLOR_ATTACHMENT_OUTPUT_BIT,
+                              VK_ACCESS_2_COLOR_ATTACHMENT_WRITE_BIT};
+    CHECK(withRoughness->record(cmd, record).message().find("roughnessBefore.stages = 0x400: names graphics stages") !=
           std::string::npos);
   }));
   CHECK(withRoughness->outputState().layout == VK_IMAGE_LAYOUT_UNDEFINED);  // nothing was recorded

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "context_state.h"
+#include "sync.h"
 #include "gpu.h"
 #include "wave_test_support.h"
 
@@ -207,6 +208,31 @@ TEST_CASE("on a compute-only queue family, graphics stages and the blend target 
   desc.publishedState = kSampledByCompute;
   desc.blendFormat = VK_FORMAT_R16_SFLOAT;
   expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.blendFormat = 76", "drawn into", "has no graphics"});
+
+  // What a compute queue may name passes, on the real device (nothing is recorded here).
+  desc.blendFormat = VK_FORMAT_UNDEFINED;
+  desc.publishedState.stages = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT |
+                               VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
+  GLINT_REQUIRE_OK(WaveSim::create(test::context(), desc));
+  const VkQueueFlags compute = VK_QUEUE_COMPUTE_BIT | VK_QUEUE_TRANSFER_BIT;
+  for (VkPipelineStageFlags2 stages :
+       {VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
+        VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_PIPELINE_STAGE_2_CLEAR_BIT,
+        VK_PIPELINE_STAGE_2_RESOLVE_BIT, VK_PIPELINE_STAGE_2_CONDITIONAL_RENDERING_BIT_EXT,
+        VK_PIPELINE_STAGE_2_ACCELERATION_STRUCTURE_BUILD_BIT_KHR, VK_PIPELINE_STAGE_2_RAY_TRACING_SHADER_BIT_KHR}) {
+    INFO("stages " << stages);
+    CHECK(detail::queueStagesProblem(stages, "state", 1, compute).empty());
+  }
+  // ... and every graphics stage is named, on its own.
+  for (VkPipelineStageFlags2 stages :
+       {VK_PIPELINE_STAGE_2_VERTEX_INPUT_BIT, VK_PIPELINE_STAGE_2_GEOMETRY_SHADER_BIT,
+        VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT,
+        VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT, VK_PIPELINE_STAGE_2_MESH_SHADER_BIT_EXT}) {
+    INFO("stages " << stages);
+    CHECK(detail::queueStagesProblem(stages | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, "state", 1, compute)
+              .find("names graphics stages") != std::string::npos);
+    CHECK(detail::queueStagesProblem(stages, "state", 1, compute | VK_QUEUE_GRAPHICS_BIT).empty());
+  }
 }
 
 TEST_CASE("WaveSim's blocked kernel: a bad value is named, and the shared tiles need their shared memory", "[wave][errors]") {

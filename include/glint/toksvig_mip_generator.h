@@ -103,7 +103,8 @@ struct ToksvigMipGeneratorDesc {
   RoughnessSource roughness = RoughnessSource::none;
   float baseAlpha = 0.5f;  // RoughnessSource::constant: GGX alpha in [0, 1]
   // RoughnessSource::engineImage: width x height, in a UNORM or float colour format the device can
-  // sample (BC, ETC2 and EAC included; not sRGB, integer, SNORM, depth or stencil: unsupportedFormat).
+  // sample (BC, ETC2, EAC and ASTC included; not sRGB, integer, SNORM, depth, stencil or A8:
+  // unsupportedFormat).
   EngineImage roughnessImage;
   uint32_t roughnessChannel = 0;  // engineImage: which channel (0..3) holds roughness (glTF: 1, green)
   RoughnessUnit roughnessUnit = RoughnessUnit::perceptual;  // of host and engine roughness maps
@@ -119,8 +120,11 @@ struct ToksvigMipGeneratorDesc {
 
 struct ToksvigMipRecordDesc {
   // MipSource::engineImage: the state the source image is in when the command buffer gets here (the
-  // layout must not be UNDEFINED: that would discard the map), and the state to leave it in. Between
-  // the two, glint holds it in SHADER_READ_ONLY_OPTIMAL for compute sampling.
+  // layout must not be UNDEFINED: that would discard the map; its access must name the engine's last
+  // writes unless a fence or semaphore already made them visible), and the state to leave it in (its
+  // stages named, and its accesses too when the layout is not SHADER_READ_ONLY_OPTIMAL: moving the map
+  // back is a write only those accesses see). Between the two, glint holds it in
+  // SHADER_READ_ONLY_OPTIMAL for compute sampling.
   ImageState sourceBefore;
   ImageState sourceAfter;
   // RoughnessSource::engineImage: the same for the roughness image.

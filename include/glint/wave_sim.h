@@ -224,7 +224,9 @@ struct WaveObstacleImage {
   VkImageUsageFlags usage = 0;  // the usage it was created with: needs VK_IMAGE_USAGE_TRANSFER_SRC_BIT
   uint32_t width = 0, height = 0;
   uint32_t mipLevel = 0, arrayLayer = 0;
-  ImageState state;  // its state now; recordObstacleCopy leaves it in this state again
+  // Its state now, and recordObstacleCopy leaves it in this state again: stages named, and accesses
+  // too when the layout is not TRANSFER_SRC_OPTIMAL (moving it back is a write only they see).
+  ImageState state;
 };
 
 // Optional GPU timestamps around what record() does, for the engine's profiler: record() writes
