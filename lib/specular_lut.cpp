@@ -75,8 +75,8 @@ Status validate(const detail::ContextState& context, const SpecularLutDesc& desc
                    ": must be VK_FORMAT_R16_SFLOAT or VK_FORMAT_R32_SFLOAT");
   if (desc.layout != SpecularLutLayout::seed && desc.layout != SpecularLutLayout::warped)
     return invalid("SpecularLutDesc.layout = " + std::to_string(int(desc.layout)) + ": must be seed or warped");
-  if (std::string problem = detail::readerStateProblem(desc.finalState, "SpecularLutDesc.finalState", "the table", true,
-                                                       context.queueFamilyIndex, context.queueFlags);
+  if (std::string problem =
+          detail::readerStateProblem(context, desc.finalState, "SpecularLutDesc.finalState", "the table", true);
       !problem.empty())
     return invalid(problem);
 

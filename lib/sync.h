@@ -12,6 +12,8 @@
 
 namespace glint::detail {
 
+struct ContextState;
+
 inline VkImageSubresourceRange colorRange(uint32_t baseMip = 0, uint32_t mipCount = VK_REMAINING_MIP_LEVELS,
                                           uint32_t baseLayer = 0, uint32_t layerCount = VK_REMAINING_ARRAY_LAYERS) {
   return {VK_IMAGE_ASPECT_COLOR_BIT, baseMip, mipCount, baseLayer, layerCount};
@@ -34,10 +36,9 @@ inline constexpr VkPipelineStageFlags2 kGraphicsOnlyStages =
     VK_PIPELINE_STAGE_2_TASK_SHADER_BIT_EXT | VK_PIPELINE_STAGE_2_MESH_SHADER_BIT_EXT;
 
 // Why glint's barriers cannot name `stages`, the stages of an ImageState handed over as `field`, on
-// its queue family (`family`, with `queueFlags`): graphics stages on a family without graphics (a
-// compute queue); empty when they can. The message names the family and the stages.
-std::string queueStagesProblem(VkPipelineStageFlags2 stages, std::string_view field, uint32_t family,
-                               VkQueueFlags queueFlags);
+// the queue family of `context`: graphics stages on a family without graphics (a compute queue); empty
+// when they can. The message names the family and the stages.
+std::string queueStagesProblem(const ContextState& context, VkPipelineStageFlags2 stages, std::string_view field);
 
 // Why glint cannot hand one of its outputs, `image` ("the surface"), out in `state`, the layout, stages
 // and accesses of the engine's reads of it, as a message that starts with `field`; empty when it can.
@@ -45,18 +46,17 @@ std::string queueStagesProblem(VkPipelineStageFlags2 stages, std::string_view fi
 // and, with `transferSource`, TRANSFER_SRC_OPTIMAL. The stages and accesses must both be named: the
 // hand-out barrier orders glint's writes before those stages and makes them visible to those accesses,
 // so with either empty the engine's reads would race the writes.
-// The stages must also be ones glint's queue family can name (queueStagesProblem, given its
-// `family` and `queueFlags`).
-std::string readerStateProblem(const ImageState& state, std::string_view field, std::string_view image,
-                               bool transferSource, uint32_t family, VkQueueFlags queueFlags);
+// The stages must also be ones the queue family of `context` can name (queueStagesProblem).
+std::string readerStateProblem(const ContextState& context, const ImageState& state, std::string_view field,
+                               std::string_view image, bool transferSource);
 
 // Why glint cannot hand an engine image (`image`, "the normal map") back in `after`, the state of the
 // engine's next use, as a message that starts with `field`; empty when it can. glint held the image in
 // `heldLayout`. The layout must keep the contents; the stages must be named and be ones glint's queue
 // family can name; and when the layout changes, the accesses must be named too, since the transition
 // writes the image and only the named accesses see those writes.
-std::string handBackProblem(const ImageState& after, VkImageLayout heldLayout, std::string_view field,
-                            std::string_view image, uint32_t family, VkQueueFlags queueFlags);
+std::string handBackProblem(const ContextState& context, const ImageState& after, VkImageLayout heldLayout,
+                            std::string_view field, std::string_view image);
 
 // A barrier from the state `from` (what last touched the image) to `to` (what touches it next).
 // from.layout = UNDEFINED discards the contents.

@@ -99,7 +99,7 @@ bool isSrgb(VkFormat format) {
 // sample one is checkSampleable's question.
 uint32_t roughnessChannels(VkFormat format) {
   if (format >= VK_FORMAT_ASTC_4x4_UNORM_BLOCK && format <= VK_FORMAT_ASTC_12x12_SRGB_BLOCK)
-    return (format - VK_FORMAT_ASTC_4x4_UNORM_BLOCK) % 2 == 0 ? 4 : 0;  // UNORM and SRGB alternate
+    return isSrgb(format) ? 0 : 4;
   if (format >= VK_FORMAT_ASTC_4x4_SFLOAT_BLOCK && format <= VK_FORMAT_ASTC_12x12_SFLOAT_BLOCK) return 4;
   switch (format) {
     case VK_FORMAT_R8_UNORM:
@@ -718,12 +718,9 @@ Status checkHandOver(const detail::ContextState& context, const ImageState& befo
   if (!keepsContents(before.layout))
     return invalid(field + "Before.layout = " + std::to_string(int(before.layout)) + ": " + std::string(image) +
                    " would be discarded (give the layout it is in)");
-  if (std::string problem = detail::queueStagesProblem(before.stages, field + "Before", context.queueFamilyIndex,
-                                                       context.queueFlags);
-      !problem.empty())
+  if (std::string problem = detail::queueStagesProblem(context, before.stages, field + "Before"); !problem.empty())
     return invalid(problem);
-  if (std::string problem = detail::handBackProblem(after, kSampled.layout, field + "After", image,
-                                                    context.queueFamilyIndex, context.queueFlags);
+  if (std::string problem = detail::handBackProblem(context, after, kSampled.layout, field + "After", image);
       !problem.empty())
     return invalid(problem);
   return {};
@@ -759,8 +756,8 @@ Status checkRecord(const detail::ContextState& context, const ToksvigMipGenerato
       return s;
   }
   // The next record's barrier also waits on these stages before overwriting the outputs.
-  if (std::string problem = detail::readerStateProblem(record.outputsAfter, r + ".outputsAfter", "the outputs", true,
-                                                       context.queueFamilyIndex, context.queueFlags);
+  if (std::string problem = detail::readerStateProblem(context, record.outputsAfter, r + ".outputsAfter", "the outputs",
+                                                       true);
       !problem.empty())
     return invalid(problem);
   return {};

@@ -179,8 +179,8 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
       desc.blendFormat != VK_FORMAT_R16G16B16A16_SFLOAT)
     return invalid("WaveSimDesc.blendFormat = " + std::to_string(desc.blendFormat) +
                    ": must be VK_FORMAT_UNDEFINED (none), VK_FORMAT_R16_SFLOAT or VK_FORMAT_R16G16B16A16_SFLOAT");
-  if (std::string problem = detail::readerStateProblem(desc.publishedState, "WaveSimDesc.publishedState", "the surface",
-                                                       false, context.queueFamilyIndex, context.queueFlags);
+  if (std::string problem =
+          detail::readerStateProblem(context, desc.publishedState, "WaveSimDesc.publishedState", "the surface", false);
       !problem.empty())
     return invalid(problem);
   // glint waits for the engine's draws into the blend target (COLOR_ATTACHMENT_OUTPUT) on its queue.
@@ -1196,9 +1196,8 @@ Status WaveSim::recordObstacleCopy(VkCommandBuffer cmd, const WaveObstacleImage&
                    std::to_string(source.height) + "; the grid is " + std::to_string(s.desc.width) + " x " +
                    std::to_string(s.desc.height));
   // The image is handed back in the state it came in (copied from in TRANSFER_SRC_OPTIMAL between).
-  if (std::string problem = detail::handBackProblem(source.state, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
-                                                    "WaveObstacleImage.state", "the mask", s.context->queueFamilyIndex,
-                                                    s.context->queueFlags);
+  if (std::string problem = detail::handBackProblem(*s.context, source.state, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+                                                    "WaveObstacleImage.state", "the mask");
       !problem.empty())
     return invalid(problem);
 

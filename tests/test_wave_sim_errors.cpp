@@ -214,14 +214,16 @@ TEST_CASE("on a compute-only queue family, graphics stages and the blend target 
   desc.publishedState.stages = VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT | VK_PIPELINE_STAGE_2_DRAW_INDIRECT_BIT |
                                VK_PIPELINE_STAGE_2_COPY_BIT | VK_PIPELINE_STAGE_2_ALL_COMMANDS_BIT;
   GLINT_REQUIRE_OK(WaveSim::create(test::context(), desc));
-  const VkQueueFlags compute = VK_QUEUE_COMPUTE_BIT | VK_QUEUE_TRANSFER_BIT;
+  const detail::ContextState& computeFamily = test::context().state();  // narrowed by computeOnly
+  detail::ContextState graphicsFamily = computeFamily;
+  graphicsFamily.queueFlags |= VK_QUEUE_GRAPHICS_BIT;
   for (VkPipelineStageFlags2 stages :
        {VK_PIPELINE_STAGE_2_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_2_BOTTOM_OF_PIPE_BIT, VK_PIPELINE_STAGE_2_HOST_BIT,
         VK_PIPELINE_STAGE_2_ALL_TRANSFER_BIT, VK_PIPELINE_STAGE_2_BLIT_BIT, VK_PIPELINE_STAGE_2_CLEAR_BIT,
         VK_PIPELINE_STAGE_2_RESOLVE_BIT, VK_PIPELINE_STAGE_2_CONDITIONAL_RENDERING_BIT_EXT,
         VK_PIPELINE_STAGE_2_ACCELERATION_STRUCTURE_BUILD_BIT_KHR, VK_PIPELINE_STAGE_2_RAY_TRACING_SHADER_BIT_KHR}) {
     INFO("stages " << stages);
-    CHECK(detail::queueStagesProblem(stages, "state", 1, compute).empty());
+    CHECK(detail::queueStagesProblem(computeFamily, stages, "state").empty());
   }
   // ... and every graphics stage is named, on its own.
   for (VkPipelineStageFlags2 stages :
@@ -229,9 +231,9 @@ TEST_CASE("on a compute-only queue family, graphics stages and the blend target 
         VK_PIPELINE_STAGE_2_LATE_FRAGMENT_TESTS_BIT, VK_PIPELINE_STAGE_2_ALL_GRAPHICS_BIT,
         VK_PIPELINE_STAGE_2_PRE_RASTERIZATION_SHADERS_BIT, VK_PIPELINE_STAGE_2_MESH_SHADER_BIT_EXT}) {
     INFO("stages " << stages);
-    CHECK(detail::queueStagesProblem(stages | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, "state", 1, compute)
+    CHECK(detail::queueStagesProblem(computeFamily, stages | VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT, "state")
               .find("names graphics stages") != std::string::npos);
-    CHECK(detail::queueStagesProblem(stages, "state", 1, compute | VK_QUEUE_GRAPHICS_BIT).empty());
+    CHECK(detail::queueStagesProblem(graphicsFamily, stages, "state").empty());
   }
 }
 
