@@ -341,6 +341,7 @@ struct WaveRow {
   double bareMsPerStep = 0, waveMsPerStep = 0, waveFullMsPerStep = 0, blockedMsPerStep = 0, cpuMsPerStep = 0;
   double ratio = 0, fullRatio = 0, blockedRatio = 0;  // medians of per-run ratios (same run)
   uint64_t waveBytes = 0;
+  uint32_t stripRows = 0;  // the blocked column's, as WaveSim resolved them (0: not the strips)
   double cellsPerSecond(double msPerStep) const { return msPerStep > 0 ? double(size) * size / (msPerStep * 1e-3) : 0; }
 };
 
@@ -369,10 +370,12 @@ struct StartupFigures {
 // plain and full run one step per dispatch (substepsPerDispatch = 1); `blocked` is the full set-up
 // with temporal blocking (substepsPerDispatch as given: --substeps, else the blocked kernel's most).
 glint::WaveSimDesc benchWaveDesc(uint32_t size, bool full, uint32_t substeps = 1,
-                                 glint::WaveBlockedKernel kernel = glint::WaveBlockedKernel::automatic) {
+                                 glint::WaveBlockedKernel kernel = glint::WaveBlockedKernel::automatic,
+                                 uint32_t stripRows = 0) {
   glint::WaveSimDesc desc;
   desc.substepsPerDispatch = substeps;
   desc.blockedKernel = kernel;
+  desc.stripRows = stripRows;
   desc.width = desc.height = size;
   desc.courantSquared = 0.25f;
   desc.dampingPerSecond = 0.25f;
@@ -568,9 +571,9 @@ int main(int argc, char** argv) {
               jsonString(glibcTunables).c_str());
       appendf(file,
               "  \"substeps_per_dispatch\": %u,\n  \"blocked_kernel\": %s,\n  \"substeps_per_dispatch_used\": %u,\n"
-              "  \"blocked_kernel_used\": %s,\n  \"blocked_substeps_per_dispatch\": %u,\n",
+              "  \"blocked_kernel_used\": %s,\n  \"blocked_substeps_per_dispatch\": %u,\n  \"strip_rows\": %u,\n",
               substeps, jsonString(options.blockedKernel).c_str(), startup.substepsUsed,
-              jsonString(startup.blockedKernelName()).c_str(), blockedSubsteps);
+              jsonString(startup.blockedKernelName()).c_str(), blockedSubsteps, options.stripRows);
       return file;
     };
     auto closeJsonWithStartup = [&](std::string file) {
@@ -617,7 +620,9 @@ int main(int argc, char** argv) {
       row.waveBytes = liveBytes - before;
       glint::WaveSim full = take(glint::WaveSim::create(context, benchWaveDesc(size, true)), "WaveSim::create");
       glint::WaveSim blocked =
-          take(glint::WaveSim::create(context, benchWaveDesc(size, true, blockedSubsteps, blockedKernel)), "WaveSim::create");
+          take(glint::WaveSim::create(context, benchWaveDesc(size, true, blockedSubsteps, blockedKernel, options.stripRows)),
+               "WaveSim::create");
+      row.stripRows = blocked.stripRows();
       take(plain.setState(pattern), "setState");
       take(full.setState(pattern), "setState");
       take(blocked.setState(pattern), "setState");
@@ -869,6 +874,12 @@ int main(int argc, char** argv) {
                     double(row.waveBytes) / (double(row.size) * row.size));
       }
       std::printf("  (growth: time per step relative to %u^2 / cell count relative to %u^2)\n", rows[0].size, rows[0].size);
+      std::string stripRows;
+      for (const WaveRow& row : rows)
+        if (row.stripRows != 0)
+          stripRows += (stripRows.empty() ? "" : ", ") + std::to_string(row.size) + "^2: " + std::to_string(row.stripRows);
+      if (!stripRows.empty())
+        std::printf("  (the blocked column's strips, rows each, stripRows = %u: %s)\n", options.stripRows, stripRows.c_str());
       std::printf("1280 x 720 pond frame, 128 x 128 seed grid, median of %u frames: simulation %.3f ms + publish %.3f ms "
                   "= %.3f ms of %.2f ms (%.2f%%), each stage with one timestamp's cost (the pond asks for "
                   "substepsPerDispatch = %u)\n",
@@ -900,11 +911,11 @@ int main(int argc, char** argv) {
                   "    {\"size\": %u, \"steps\": %u, \"bare_cells_per_s\": %.6g, \"wavesim_cells_per_s\": %.6g, "
                   "\"wavesim_full_cells_per_s\": %.6g, \"cpu_reference_cells_per_s\": %.6g, \"wavesim_over_bare\": %.4f, "
                   "\"wavesim_full_over_bare\": %.4f, \"wavesim_blocked_cells_per_s\": %.6g, \"wavesim_blocked_over_bare\": %.4f, "
-                  "\"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
+                  "\"blocked_strip_rows\": %u, \"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
                   "\"wavesim_bytes_per_cell\": %.4f}%s\n",
                   row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep), row.cellsPerSecond(row.waveMsPerStep),
                   row.cellsPerSecond(row.waveFullMsPerStep), row.cellsPerSecond(row.cpuMsPerStep), row.ratio, row.fullRatio,
-                  row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio,
+                  row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio, row.stripRows,
                   row.waveMsPerStep, (unsigned long long)row.waveBytes,
                   double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
         }

@@ -24,6 +24,10 @@ ParseOutcome parseBenchArguments(const std::vector<std::string>& arguments, Benc
                  "WaveSimDesc.blockedKernel of the blocked column and of the start-up WaveSim: automatic (the default), "
                  "strips or tiles (the pond keeps automatic)")
       ->check(CLI::IsMember({"automatic", "strips", "tiles"}));
+  app.add_option("--strip-rows", o.stripRows,
+                 "WaveSimDesc.stripRows of the blocked column: 0 (automatic, the default), 64, 128 or 256 (the register "
+                 "strips only)")
+      ->check(CLI::IsMember({0u, 64u, 128u, 256u}));
   app.add_flag("--cold-shader-cache", o.coldShaderCache,
                "set MESA_SHADER_CACHE_DISABLE=true before creating the device, so that first use pays the driver's "
                "shader compile as on a fresh machine (Mesa drivers such as lavapipe)");

@@ -20,6 +20,7 @@ struct BenchOptions {
   std::vector<uint32_t> sizes = {128, 256, 512, 1024, 2048};  // WaveSim grid sides timed; growth is against the first
   uint32_t substeps = 0;          // WaveSimDesc::substepsPerDispatch of the blocked column, start-up and the pond's
   std::string blockedKernel = "automatic";  // WaveSimDesc::blockedKernel of the blocked column and start-up
+  uint32_t stripRows = 0;         // WaveSimDesc::stripRows of the blocked column (0: automatic)
   uint32_t startupThreads = 1;    // 2: the start-up objects are created on two threads at once
   std::string only = "all";
 };

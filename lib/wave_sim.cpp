@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "context_state.h"
@@ -55,6 +56,7 @@ struct WaveSpecialization {
   int32_t spongeWidth = 1;
   VkBool32 cellFactors = VK_FALSE;
   int32_t blockLevels = int32_t(gpu::kWaveMaxSubsteps);
+  int32_t blockRows = int32_t(gpu::kWaveBlockRows);
 };
 constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
     {gpu::kWaveSpecGroupX, offsetof(WaveSpecialization, groupX), 4},
@@ -68,6 +70,7 @@ constexpr VkSpecializationMapEntry kSpecializationEntries[] = {
     {gpu::kWaveSpecSpongeWidth, offsetof(WaveSpecialization, spongeWidth), 4},
     {gpu::kWaveSpecCellFactors, offsetof(WaveSpecialization, cellFactors), 4},
     {gpu::kWaveSpecBlockLevels, offsetof(WaveSpecialization, blockLevels), 4},
+    {gpu::kWaveSpecBlockRows, offsetof(WaveSpecialization, blockRows), 4},
 };
 
 // Where the wave passes keep the height and mask images between passes and between frames.
@@ -103,7 +106,27 @@ struct Derived {
   double stepRate = 60;
   uint32_t substeps = 1;  // at most this many steps per dispatch; 1: the one-step path
   WaveBlockedKernel blockedKernel = WaveBlockedKernel::registerStrips;  // resolved: never automatic
+  // The register strips (substeps > 1 and blockedKernel registerStrips; both 0 otherwise): strips in a
+  // workgroup's row, and rows a strip walks (WaveSimDesc::stripRows resolved).
+  uint32_t stripGroup = 0;
+  uint32_t stripRows = 0;
 };
+
+// WaveSimDesc::stripRows = 0 on a device whose strips run `group` to a workgroup: the tallest strips
+// that still give each of lavapipe's threads two workgroups. A strip walks 2 * (levels + 1) rows more
+// than its own (its halo above and below), so taller strips compute fewer cells twice: from 64 to 256
+// rows that is 28% more rows walked than stored at 8 levels to 7%, and glint-bench's blocked column
+// ran about 10-15% faster from 256^2 up (examples/bench/README.md, 2026-12-21). Fewer workgroups than
+// threads would leave a thread idle. lavapipe runs LP_NUM_THREADS threads, by default one per CPU
+// thread, which is what this counts. On other devices (unmeasured) the shortest.
+uint32_t automaticStripRows(const WaveSimDesc& desc, uint32_t group, bool cpuDevice) {
+  if (!cpuDevice) return gpu::kWaveBlockRows;
+  const uint64_t threads = std::max(1u, std::thread::hardware_concurrency());
+  const uint64_t groupsX = detail::divideRoundingUp(desc.width, group * gpu::kWaveBlockStrip);
+  for (uint32_t rows : {4 * gpu::kWaveBlockRows, 2 * gpu::kWaveBlockRows})
+    if (groupsX * detail::divideRoundingUp(desc.height, rows) >= 2 * threads) return rows;
+  return gpu::kWaveBlockRows;
+}
 
 Status checkEdges(const WaveSimDesc& desc) {
   const WaveEdges& e = desc.edges;
@@ -194,6 +217,11 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
   if (desc.blockedKernel > WaveBlockedKernel::sharedTiles)
     return invalid("WaveSimDesc.blockedKernel = " + std::to_string(uint32_t(desc.blockedKernel)) +
                    ": must be automatic (0), registerStrips (1) or sharedTiles (2)");
+  if (desc.stripRows != 0 && desc.stripRows != gpu::kWaveBlockRows && desc.stripRows != 2 * gpu::kWaveBlockRows &&
+      desc.stripRows != 4 * gpu::kWaveBlockRows)
+    return invalid("WaveSimDesc.stripRows = " + std::to_string(desc.stripRows) + ": must be 0 (automatic), " +
+                   std::to_string(gpu::kWaveBlockRows) + ", " + std::to_string(2 * gpu::kWaveBlockRows) + " or " +
+                   std::to_string(4 * gpu::kWaveBlockRows));
   if (desc.blockedKernel == WaveBlockedKernel::sharedTiles && desc.substepsPerDispatch > gpu::kWaveTileMaxSubsteps)
     return invalid("WaveSimDesc.substepsPerDispatch = " + std::to_string(desc.substepsPerDispatch) +
                    " with blockedKernel = sharedTiles: the tiles advance at most " +
@@ -223,6 +251,14 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
   // create at 2 and 4 and about 2.7 times that at 8, which an engine should choose to pay; the tiles
   // run slowly there (see WaveSimDesc::substepsPerDispatch); no GPU has been measured.
   if (derived.substeps == 0) derived.substeps = 1;
+  if (derived.substeps > 1 && derived.blockedKernel == WaveBlockedKernel::registerStrips) {
+    // A workgroup is one row of strips: one lavapipe subgroup (8 lanes) on a CPU device, where more
+    // strips per workgroup would only leave small grids with fewer workgroups than threads; two
+    // 32-wide waves elsewhere (unmeasured).
+    const bool cpuDevice = context.properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU;
+    derived.stripGroup = cpuDevice ? 8 : 64;
+    derived.stripRows = desc.stripRows != 0 ? desc.stripRows : automaticStripRows(desc, derived.stripGroup, cpuDevice);
+  }
   // Storage images a pipeline binds: the blocked step 6, the disturbance pass 4 (5 with a blend image),
   // the one-step pass and the publish 3. Vulkan guarantees 4 per stage.
   const uint32_t storageImages = derived.substeps > 1 ? 6 : desc.blendFormat != VK_FORMAT_UNDEFINED ? 5 : 4;
@@ -375,7 +411,6 @@ struct WaveSim::State {
   // do not.
   detail::ComputePipeline step[2];
   detail::ComputePipeline blocked;   // derived.substeps > 1
-  uint32_t blockGroup = 0;           // the register-strip kernel's invocations per workgroup (strips in a row)
   detail::ComputePipeline disturb, publish;
   VkDescriptorPool stepPool = VK_NULL_HANDLE, disturbPool = VK_NULL_HANDLE, publishPool = VK_NULL_HANDLE;
   VkDescriptorSet stepSets[4]{};     // [i]: h = heights[i], h_prev = heights[i ^ 1] (one-step or blocked)
@@ -585,15 +620,13 @@ Status WaveSim::State::createPipelines() {
     WaveSpecialization kernel = specialization;
     std::span<const uint32_t> blockedShader = spirv::wave_step_tiled_comp;  // kWaveGroupSize-square workgroups
     if (derived.blockedKernel == WaveBlockedKernel::registerStrips) {
-      // A workgroup is one row of strips: one lavapipe subgroup (8 lanes) on a CPU device, where more
-      // strips per workgroup would only leave small grids with fewer workgroups than threads; two
-      // 32-wide waves elsewhere (unmeasured). The build without Mur's edge code when no edge is absorbing,
-      // and the build with the fewest levels that covers the limit: 2 (a 3-cell halo, about half the
-      // code of 4), 4 or 8 (about twice the code of 4).
-      blockGroup = context->properties.deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU ? 8 : 64;
-      kernel.groupX = blockGroup;
+      // A workgroup is one row of strips (Derived::stripGroup). The build without Mur's edge code when no
+      // edge is absorbing, and the build with the fewest levels that covers the limit: 2 (a 3-cell
+      // halo, about half the code of 4), 4 or 8 (about twice the code of 4).
+      kernel.groupX = derived.stripGroup;
       kernel.groupY = 1;
       kernel.blockLevels = int32_t(derived.substeps);
+      kernel.blockRows = int32_t(derived.stripRows);
       const bool absorbing = anyEdge(WaveBoundary::absorbing);
       if (derived.substeps == 2)
         blockedShader = absorbing ? std::span<const uint32_t>(spirv::wave_step_blocked_two_levels_comp)
@@ -905,8 +938,8 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
     const ImageState write{VK_IMAGE_LAYOUT_GENERAL, VK_PIPELINE_STAGE_2_COMPUTE_SHADER_BIT,
                            VK_ACCESS_2_SHADER_STORAGE_WRITE_BIT};
     const bool strips = derived.blockedKernel == WaveBlockedKernel::registerStrips;
-    const uint32_t cellsX = strips ? blockGroup * gpu::kWaveBlockStrip : gpu::kWaveBlockTile;  // per workgroup
-    const uint32_t cellsY = strips ? gpu::kWaveBlockRows : gpu::kWaveBlockTile;
+    const uint32_t cellsX = strips ? derived.stripGroup * gpu::kWaveBlockStrip : gpu::kWaveBlockTile;  // per workgroup
+    const uint32_t cellsY = strips ? derived.stripRows : gpu::kWaveBlockTile;
     const uint32_t groupsX = detail::divideRoundingUp(desc.width, cellsX);
     const uint32_t groupsY = detail::divideRoundingUp(desc.height, cellsY);
     vk.vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, blocked.pipeline);
@@ -1287,5 +1320,6 @@ uint64_t WaveSim::stepsRecorded() const { return state_->steps; }
 uint64_t WaveSim::framesRecorded() const { return state_->frame; }
 uint32_t WaveSim::substepsPerDispatch() const { return state_->derived.substeps; }
 WaveBlockedKernel WaveSim::blockedKernel() const { return state_->derived.blockedKernel; }
+uint32_t WaveSim::stripRows() const { return state_->derived.stripRows; }
 
 }  // namespace glint

@@ -55,6 +55,7 @@ GLINT_CONST uint kWaveSpecEdgeYMax = 7;
 GLINT_CONST uint kWaveSpecSpongeWidth = 8;
 GLINT_CONST uint kWaveSpecCellFactors = 9;  // the step reads the cell factor image (sponge, obstacles)
 GLINT_CONST uint kWaveSpecBlockLevels = 10;  // the blocked step: the most steps a dispatch advances
+GLINT_CONST uint kWaveSpecBlockRows = 11;    // the register strips: rows a strip walks (WaveSimDesc::stripRows)
 
 struct WaveStepConstants {
   float courantSquared;          // k
@@ -71,10 +72,11 @@ GLINT_CONST uint kWaveBlockFlagCount = 1;       // count non-finite heights (blo
 GLINT_CONST uint kWaveBlockFlagFactors = 2;     // read the cell factor image
 GLINT_CONST uint kWaveBlockFlagPublish = 4;     // also write the published surface after the last substep
 GLINT_CONST uint kWaveBlockFlagFootprints = 8;  // add the queued footprints to h and h_prev first
-// Temporal blocking, the CPU kernel (wave_step_blocked.glsl): each invocation advances a strip of kWaveBlockStrip x
-// kWaveBlockRows cells by up to kWaveMaxSubsteps steps in registers (builds of 2, 4 and 8 levels), loading
-// one more column than its level count on each side; a workgroup is one row of strips (its size a
-// specialization constant).
+// Temporal blocking, the CPU kernel (wave_step_blocked.glsl): each invocation advances a strip of kWaveBlockStrip
+// columns by kWaveBlockRows, twice or four times as many rows (kWaveSpecBlockRows, WaveSimDesc::stripRows)
+// by up to kWaveMaxSubsteps steps in registers (builds of 2, 4 and 8 levels), loading one more column and
+// row than its level count on each side; a workgroup is one row of strips (its size a specialization
+// constant).
 GLINT_CONST uint kWaveBlockStrip = 16;
 GLINT_CONST uint kWaveBlockRows = 64;
 GLINT_CONST uint kWaveMaxSubsteps = 8;

@@ -57,7 +57,9 @@ layout(push_constant) uniform Block { WaveStepConstants pushed; };
 WaveStepConstants pc;  // = pushed, read once at the top of main (shader_interface.h says why)
 
 const int kStrip = int(kWaveBlockStrip);
-const int kRows = int(kWaveBlockRows);
+// Rows a strip walks: WaveSimDesc::stripRows as resolved. Taller strips walk their 2 * kHalo extra rows
+// (the halo above and below) over more rows of their own, and leave fewer workgroups.
+layout(constant_id = kWaveSpecBlockRows) const int kRows = int(kWaveBlockRows);
 #ifndef GLINT_WAVE_BLOCK_LEVELS
 #define GLINT_WAVE_BLOCK_LEVELS 4
 #endif

@@ -33,7 +33,7 @@ function(require_positive)  # require_positive(<key path...>): a number > 0
   endif()
 endfunction()
 foreach(key device driver lp_num_threads runs quick mesa_shader_cache_disable glibc_tunables substeps_per_dispatch
-            blocked_kernel substeps_per_dispatch_used blocked_kernel_used blocked_substeps_per_dispatch)
+            blocked_kernel substeps_per_dispatch_used blocked_kernel_used blocked_substeps_per_dispatch strip_rows)
   require(${key})
 endforeach()
 foreach(key threads context_ms wavesim_ms toksvig_mips_ms specular_lut_ms objects_ms total_ms first_use_ms wavesim_128_bytes
@@ -77,6 +77,7 @@ foreach(i RANGE ${last})
               wavesim_ms_per_step wavesim_bytes wavesim_bytes_per_cell)
     require_positive(wave_step ${i} ${key})
   endforeach()
+  require(wave_step ${i} blocked_strip_rows)  # 0 with the tiles
   string(JSON size GET "${json}" wave_step ${i} size)
   list(GET expected_sizes ${i} want)
   if(NOT size EQUAL want)

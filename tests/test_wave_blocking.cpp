@@ -29,15 +29,17 @@ struct Setup {
   bool blend = false;       // and the blend image (which lands them in the disturbance pass; without
                             // it, the first blocked dispatch lands them)
   uint32_t width = 161, height = 65;  // see compare
+  uint32_t stripRows = 64;            // WaveSimDesc::stripRows: the strips' rows, and where rows of them meet
 };
 
-std::vector<uint8_t> rocks(uint32_t w, uint32_t h, uint32_t variant) {
+std::vector<uint8_t> rocks(uint32_t w, uint32_t h, uint32_t variant, uint32_t stripRows) {
+  const uint32_t r = stripRows;
   std::vector<uint8_t> mask(size_t(w) * h, 0);
   for (uint32_t y = 0; y < h; ++y)
     for (uint32_t x = 0; x < w; ++x) {
       const bool rock = x >= 30 + variant && x < 36 && y >= 12 && y < 20;  // across the strip border at x = 32
-      // Across the corner where four workgroups meet (x = 128: 8 strips of 16; y = 64: a strip's rows).
-      const bool reef = x >= 125 + variant && x < 131 && y >= 60 && y < 67;
+      // Across the corner where four workgroups meet (x = 128: 8 strips of 16; y = stripRows).
+      const bool reef = x >= 125 + variant && x < 131 && y + 4 >= r && y < r + 3;
       const bool shore = x + y < 4 + variant;
       const bool pillar = x == w - 2 && y == h / 2;
       if (rock || reef || shore || pillar) mask[size_t(y) * w + x] = 1;
@@ -66,12 +68,14 @@ const char* kernelName(WaveBlockedKernel kernel) {
 }
 
 void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
-  INFO("set-up: " << setup.name << ", substepsPerDispatch = " << substeps << ", kernel: " << kernelName(kernel));
+  INFO("set-up: " << setup.name << ", substepsPerDispatch = " << substeps << ", kernel: " << kernelName(kernel)
+                   << ", stripRows = " << setup.stripRows << ", " << setup.width << " x " << setup.height);
   WaveSimDesc desc;
   // Two workgroups of strips across (128 cells each, the second partial) and two strips down (64 rows
   // each, the second one row): every kind of border between blocked strips. 161 = 10 x 16 + 1 and
   // 65 = 64 + 1: the last column lies in the halo of the strip before it, and the last row in the
-  // halo of the strips above, so those strips compute the edge cells too. For the tiles (32 x 32;
+  // halo of the strips above, so those strips compute the edge cells too. The taller strips' set-ups
+  // are 2 x stripRows + 1 high (three rows of strips, the last one row). For the tiles (32 x 32;
   // 161 = 5 x 32 + 1, 65 = 2 x 32 + 1) the last column and row start a tile: an absorbing edge cell
   // there needs its inward neighbour from the tile's halo, and the tile before computes it in its own.
   desc.width = setup.width;
@@ -86,11 +90,14 @@ void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
   oneStep.substepsPerDispatch = 1;
   desc.substepsPerDispatch = substeps;
   desc.blockedKernel = kernel;
+  desc.stripRows = setup.stripRows;
   Result<WaveSim> a = WaveSim::create(test::context(), oneStep);
   GLINT_REQUIRE_OK(a);
   Result<WaveSim> b = WaveSim::create(test::context(), desc);
   GLINT_REQUIRE_OK(b);
   WaveSim* sims[2] = {&a.value(), &b.value()};
+  if (kernel == WaveBlockedKernel::registerStrips) REQUIRE(b->stripRows() == setup.stripRows);
+  const float stripBorder = float(setup.stripRows);
 
   const std::vector<float> h0 = test::randomField(desc.width, desc.height, 11, 1.0f);
   const std::vector<float> hp0 = test::randomField(desc.width, desc.height, 12, 0.9f);
@@ -103,12 +110,13 @@ void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
   for (uint32_t frame = 0; frame < std::size(stepsPerFrame); ++frame) {
     for (WaveSim* sim : sims) {
       if (setup.everything) {
-        if (frame == 0 || frame == 6) GLINT_REQUIRE_OK(sim->setObstacles(rocks(desc.width, desc.height, frame == 6 ? 1 : 0)));
+        if (frame == 0 || frame == 6)
+          GLINT_REQUIRE_OK(sim->setObstacles(rocks(desc.width, desc.height, frame == 6 ? 1 : 0, setup.stripRows)));
         if (frame == 8) sim->clearObstacles();
         if (frame == 1 || frame == 7) {
           GLINT_REQUIRE_OK(sim->addDrop({31.5f, 18.2f, 5.0f, -0.3f}));   // across strips
-          GLINT_REQUIRE_OK(sim->addDrop({127.6f, 64.3f, 4.0f, 0.25f}));  // across workgroups and rows of strips
-          GLINT_REQUIRE_OK(sim->addDrop({0.5f, 64.0f, 3.0f, 0.2f}));     // at a corner
+          GLINT_REQUIRE_OK(sim->addDrop({127.6f, stripBorder + 0.3f, 4.0f, 0.25f}));  // across workgroups and rows of strips
+          GLINT_REQUIRE_OK(sim->addDrop({0.5f, stripBorder, 3.0f, 0.2f}));            // at a corner
         }
         const float angle = 0.5f * float(frame);
         GLINT_REQUIRE_OK(sim->setBody(0, {75.0f + 55.0f * std::cos(angle), 35.0f + 30.0f * std::sin(angle), angle, 5.0f,
@@ -172,6 +180,20 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit, every boundary
   // a specialization constant), and the default build checks every set-up's GPU results.
   for (const Setup& setup : setups)
     if (!test::kSanitizerBuild || std::string(setup.name) == "mixed") compare(setup, 8, WaveBlockedKernel::registerStrips);
+  // Taller strips (WaveSimDesc::stripRows), whose rows of strips meet further down: every kind of edge
+  // at 8 levels with 128 and 256 rows, and periodic edges (the halo rows wrap) at 4 with 256.
+  if (!test::kSanitizerBuild) {
+    for (uint32_t rows : {128u, 256u}) {
+      Setup tall = setups[5];
+      tall.stripRows = rows;
+      tall.height = 2 * rows + 1;
+      compare(tall, 8, WaveBlockedKernel::registerStrips);
+    }
+    Setup tall = setups[2];
+    tall.stripRows = 256;
+    tall.height = 2 * 256 + 1;
+    compare(tall, 4, WaveBlockedKernel::registerStrips);
+  }
 }
 
 TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles, drops, a body and blending", "[wave]") {
@@ -198,6 +220,18 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
   for (const Setup& setup : setups)
     if (!test::kSanitizerBuild || &setup == &setups[3]) compare(setup, 8, WaveBlockedKernel::registerStrips);
   compare(setups[3], 5, WaveBlockedKernel::registerStrips);
+  // Taller strips, the reef and the drops where their rows meet: 256 rows with everything and every
+  // kind of edge, and 128 with periodic edges.
+  Setup tall = setups[3];
+  tall.stripRows = 256;
+  tall.height = 2 * 256 + 1;
+  compare(tall, 8, WaveBlockedKernel::registerStrips);
+  if (!test::kSanitizerBuild) {
+    tall = setups[1];
+    tall.stripRows = 128;
+    tall.height = 2 * 128 + 1;
+    compare(tall, 8, WaveBlockedKernel::registerStrips);
+  }
 }
 
 TEST_CASE("blocked steps equal one step per dispatch bit for bit on grids smaller than a strip or a tile", "[wave]") {

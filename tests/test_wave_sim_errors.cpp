@@ -3,11 +3,13 @@
 #include <glint/reference/wave.h>
 #include <glint/wave_sim.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "context_state.h"
@@ -280,6 +282,50 @@ TEST_CASE("WaveSim's blocked kernel: a bad value is named, and the shared tiles 
   Result<WaveSim> plain = WaveSim::create(test::context(), WaveSimDesc{});
   REQUIRE(plain.ok());
   CHECK(plain->substepsPerDispatch() == 1);  // automatic: one step a dispatch
+}
+
+TEST_CASE("WaveSim's strip rows: a bad value is named; automatic takes the tallest strips that keep every thread busy", "[wave][errors]") {
+  test::GpuTest gpu;
+  WaveSimDesc desc;
+  desc.stripRows = 100;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.stripRows = 100", "0 (automatic), 64, 128 or 256"});
+  desc.substepsPerDispatch = 2;  // checked whether or not the strips run
+  desc.stripRows = 32;
+  expectError(desc, ErrorCode::invalidArgument, {"WaveSimDesc.stripRows = 32"});
+
+  // One workgroup of strips across (128 columns); automatic wants two workgroups a host thread.
+  const uint32_t threads = std::max(1u, std::thread::hardware_concurrency());
+  auto rows = [&](Context& context, uint32_t height, uint32_t stripRows = 0) {
+    WaveSimDesc tall;
+    tall.width = 128;
+    tall.height = height;
+    tall.substepsPerDispatch = 2;
+    tall.blockedKernel = WaveBlockedKernel::registerStrips;
+    tall.stripRows = stripRows;
+    Result<WaveSim> sim = WaveSim::create(context, tall);
+    REQUIRE(sim.ok());
+    return sim->stripRows();
+  };
+  CHECK(rows(test::context(), 256 * 2 * threads) == 256);
+  CHECK(rows(test::context(), 256 * (2 * threads - 1)) == 128);  // 2 x threads - 1 workgroups of 256 rows
+  CHECK(rows(test::context(), 128 * (2 * threads - 1)) == 64);
+  CHECK(rows(test::context(), 16) == 64);                         // the fewest when nothing is enough
+  CHECK(rows(test::context(), 16, 256) == 256);                   // an explicit choice stands
+  // On a device that is not a CPU: the shortest (unmeasured there).
+  Result<Context> gpuLike = Context::create(test::device().contextDesc());
+  GLINT_REQUIRE_OK(gpuLike);
+  gpuLike->state().properties.deviceType = VK_PHYSICAL_DEVICE_TYPE_DISCRETE_GPU;
+  CHECK(rows(gpuLike.value(), 256 * 2 * threads) == 64);
+  // Without the strips there are no rows: one step a dispatch, or the tiles.
+  Result<WaveSim> oneStep = WaveSim::create(test::context(), WaveSimDesc{});
+  REQUIRE(oneStep.ok());
+  CHECK(oneStep->stripRows() == 0);
+  desc = {};
+  desc.substepsPerDispatch = 2;
+  desc.blockedKernel = WaveBlockedKernel::sharedTiles;
+  Result<WaveSim> tiles = WaveSim::create(test::context(), desc);
+  REQUIRE(tiles.ok());
+  CHECK(tiles->stripRows() == 0);
 }
 
 TEST_CASE("WaveSim refuses what the device's descriptor limits cannot bind and names the limit", "[wave][errors]") {

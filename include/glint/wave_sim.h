@@ -76,9 +76,9 @@ enum class WaveBlockedKernel : uint32_t {
   // other device that has the 21168 bytes of compute shared memory the tiles take, for a limit of at
   // most 4; else registerStrips.
   automatic = 0,
-  // Each invocation advances a strip of 16 x 64 cells in registers, loading it once with a halo of one
-  // cell more than the steps its build can take on each side (builds of 2, 4 and 8 levels: the fewest
-  // that cover the limit). Made for CPU devices: on lavapipe, from 512^2 up, it runs at 1.0-2.8 times
+  // Each invocation advances a strip of 16 columns and 64 to 256 rows (WaveSimDesc::stripRows) in
+  // registers, loading it once with a halo of one cell more than the steps its build can take on each
+  // side (builds of 2, 4 and 8 levels: the fewest that cover the limit). Made for CPU devices: on lavapipe, from 512^2 up, it runs at 1.0-2.8 times
   // the bare stencil at 4 steps a dispatch (as the machine's state goes) and 1.7-4.4 at 8 (in slow
   // states), and its pipeline takes 56-77 ms to create with 4 levels, about 2.7 times that with 8. On a
   // GPU its windows (several hundred floats an invocation) spill: for NAVI21 the four-level build takes
@@ -171,6 +171,16 @@ struct WaveSimDesc {
   // shared memory fails with ErrorCode::missingFeature, and with a limit above 4 with
   // ErrorCode::invalidArgument.
   WaveBlockedKernel blockedKernel = WaveBlockedKernel::automatic;
+  // How many rows each register strip walks (used only when the strips run; still checked): 64, 128
+  // or 256, or 0 (automatic). A strip computes the rows of its halo above and below it (one more than
+  // its build's levels on each side) as well as its own, so taller strips compute fewer cells twice,
+  // and leave fewer workgroups. Automatic, on a CPU device: 256 or 128 rows when that still gives each
+  // hardware thread of the host (lavapipe's default thread count) two workgroups, else 64; on other
+  // devices 64 (unmeasured). On lavapipe at 8 steps a dispatch, automatic (128 rows at 256^2 on two
+  // threads, 256 above) ran 0-29% faster than 64 rows, about 17% in the median, timed in the same
+  // processes (examples/bench/README.md, 2026-12-21). The results do not depend on it.
+  // WaveSim::stripRows() tells what it resolved to.
+  uint32_t stripRows = 0;
 };
 
 // The published surface: the same handles for the object's whole life. Its contents are defined once
@@ -321,6 +331,8 @@ class WaveSim {
   // one-step path), and the kernel the blocked step runs (never automatic; used when the limit is > 1).
   uint32_t substepsPerDispatch() const;
   WaveBlockedKernel blockedKernel() const;
+  // The rows a register strip walks (WaveSimDesc::stripRows resolved); 0 when the strips do not run.
+  uint32_t stripRows() const;
 
   struct State;
 
