@@ -113,11 +113,16 @@ const bool kAbsYMin = kEdgeYMin == kWaveBoundaryAbsorbing;
 const bool kAbsYMax = kEdgeYMax == kWaveBoundaryAbsorbing;
 #endif
 
+// Whether a cell factor marks an obstacle: kWaveObstacleFactor in the factor image, or -0.0, the mark the
+// register strips carry (wave_step_blocked.glsl). The sign bit, so that -0.0 counts and a sponge factor of
+// +0.0 (the outermost cell at spongeStrength 1) does not.
+bool obstacleFactor(float factor) { return floatBitsToInt(factor) < 0; }
+
 // Mur's new height for an absorbing edge cell (old height hEdge, cell factor edgeFactor) from its inward
 // neighbour's old (hIn) and new (inNew) heights: 0 for an obstacle or a non-finite result.
 float murValue(float hIn, float inNew, float hEdge, float edgeFactor, float coefficient) {
   precise float value = hIn + coefficient * (inNew - hEdge);
-  const bool water = !(edgeFactor < 0.0), finite = waveFinite(value);
+  const bool water = !obstacleFactor(edgeFactor), finite = waveFinite(value);
   return water && finite ? value : 0.0;
 }
 

@@ -44,7 +44,7 @@ float cellFactor(ivec2 p) { return kCellFactors ? imageLoad(cellFactors, p).r : 
 float updateCell(ivec2 p, float hc, float down, float up) {
   noteHeight(hc);
   float factor = cellFactor(p);
-  if (factor < 0.0) return 0.0;  // an obstacle
+  if (obstacleFactor(factor)) return 0.0;
   float hp = imageLoad(heightPrev, p).r;
   float left = imageLoad(heightNow, ivec2(neighbourIndex(p.x - 1, kWidth, true, kEdgeXMin), p.y)).r;
   float right = imageLoad(heightNow, ivec2(neighbourIndex(p.x + 1, kWidth, false, kEdgeXMax), p.y)).r;

@@ -131,10 +131,10 @@ void advanceLevel(const int s, const int r, const int gx0, const bool useFactors
     float down = heights[s - 1][0][c];
     float up = heights[s - 1][2][c];
     edgeRule(gx, gy, hc, left, right, down, up);
-    const float hn = verletHeight(hc, hpc, left, right, down, up, pc.courantSquared, pc.dampingPerStep, useFactors, factors[s][c]);
-    // Selects, not branches: lavapipe masks every register write under a branch.
-    const bool obstacle = factors[s][c] < 0.0, finite = waveFinite(hn);
-    next[c] = obstacle || !finite ? 0.0 : hn;  // an obstacle, or the guard
+    // Always multiplied by the factor: it is 1.0 when the factors are unused, and -0.0 in an obstacle,
+    // whose height (0 from the load on) that keeps at +0, as the one-step pass's 0 (main says why).
+    const float hn = verletHeight(hc, hpc, left, right, down, up, pc.courantSquared, pc.dampingPerStep, true, factors[s][c]);
+    next[c] = waveFinite(hn) ? hn : 0.0;  // the guard; a select, not a branch (lavapipe masks every write under one)
   }
   // Absorbing x edges, from the inward neighbour in this row. Over the level's whole exact range: an
   // edge cell in the last exact column still feeds the next levels (and at the last level the slopes).
@@ -211,7 +211,13 @@ void main() {
       h[c] = imageLoad(heightNow, q).r;
       hp[c] = imageLoad(heightPrev, q).r;
       const float loadedFactor = imageLoad(cellFactors, q).r;  // bound whether or not it is used
-      factor[c] = useFactors ? loadedFactor : 1.0;
+      // An obstacle loads as height 0 with the factor -0.0: each level's update then gives hc + v * -0.0,
+      // +0 again (or a non-finite value, which the guard makes 0), so no level needs an obstacle select
+      // of its own.
+      const bool marked = obstacleFactor(loadedFactor), obstacle = useFactors && marked;
+      factor[c] = useFactors ? (obstacle ? -0.0 : loadedFactor) : 1.0;
+      h[c] = obstacle ? 0.0 : h[c];
+      hp[c] = obstacle ? 0.0 : hp[c];
     }
     if (land) {
       float delta[kLoaded];
@@ -222,7 +228,7 @@ void main() {
           delta[c] += footprintValue(footprint, vec2(sourceColumn[c], sourceRow) + 0.5);
       }
       [[unroll]] for (int c = 0; c < kLoaded; ++c) {
-        const bool water = !(factor[c] < 0.0), moved = delta[c] != 0.0;
+        const bool water = !obstacleFactor(factor[c]), moved = delta[c] != 0.0;
         const float hMoved = h[c] + delta[c], hpMoved = hp[c] + delta[c];
         h[c] = water && moved ? hMoved : h[c];
         hp[c] = water && moved ? hpMoved : hp[c];

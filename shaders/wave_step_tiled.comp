@@ -87,7 +87,7 @@ void main() {
       float h = imageLoad(heightNow, source).r;
       float hp = imageLoad(heightPrev, source).r;
       const float factor = useFactors ? imageLoad(cellFactors, source).r : 1.0;
-      if (land && !(factor < 0.0)) {
+      if (land && !obstacleFactor(factor)) {
         const vec2 centre = vec2(source) + 0.5;
         float delta = 0.0;
         for (uint f = 0u; f < pc.footprintCount; ++f) delta += footprintValue(footprints[pc.firstFootprint + f], centre);
@@ -119,7 +119,7 @@ void main() {
         const float hc = planes[now][i];
         const float factor = planes[kFactorPlane][i];
         float hn = 0.0;
-        if (!(factor < 0.0)) {  // not an obstacle
+        if (!obstacleFactor(factor)) {  // not an obstacle
           const float hp = planes[next][i];
           float left = planes[now][i - 1];
           float right = planes[now][i + 1];
