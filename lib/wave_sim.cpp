@@ -116,7 +116,7 @@ struct Derived {
 // that still give each of lavapipe's threads two workgroups. A strip walks 2 * (levels + 1) rows more
 // than its own (its halo above and below), so taller strips compute fewer cells twice: from 64 to 256
 // rows that is 28% more rows walked than stored at 8 levels to 7%, and glint-bench's blocked column
-// ran about 10-15% faster from 256^2 up (examples/bench/README.md, 2026-12-21). Fewer workgroups than
+// ran 0-29% faster from 256^2 up, 17% in the median (examples/bench/README.md, 2026-12-21). Fewer workgroups than
 // threads would leave a thread idle. lavapipe runs LP_NUM_THREADS threads, by default one per CPU
 // thread, which is what this counts. On other devices (unmeasured) the shortest.
 uint32_t automaticStripRows(const WaveSimDesc& desc, uint32_t group, bool cpuDevice) {
