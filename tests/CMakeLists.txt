@@ -341,7 +341,10 @@ if(TARGET glint-bench)
   add_test(NAME bench.refuses_blocked_kernel
     COMMAND ${CMAKE_COMMAND} "-DEXPECT=--blocked-kernel: foo not in" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake
             -- $<TARGET_FILE:glint-bench> --blocked-kernel foo)
-  set_tests_properties(bench.refuses_blocked_kernel PROPERTIES LABELS bench)
+  add_test(NAME bench.refuses_strip_rows
+    COMMAND ${CMAKE_COMMAND} "-DEXPECT=--strip-rows: 100 not in" -P ${CMAKE_CURRENT_SOURCE_DIR}/run_expect_error.cmake
+            -- $<TARGET_FILE:glint-bench> --strip-rows 100)
+  set_tests_properties(bench.refuses_blocked_kernel bench.refuses_strip_rows PROPERTIES LABELS bench)
   add_test(NAME bench.startup_cold_json
     COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:glint-bench> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/output/bench/startup.json
             -DMODE=startup_cold -P ${CMAKE_CURRENT_SOURCE_DIR}/bench_smoke.cmake)

@@ -2,7 +2,8 @@
 # nothing) and writes valid JSON with every key that examples/bench/README.md ("JSON output") lists.
 # No timing is asserted: speed is for the benchmark to report, not for tests. Two grid sizes and two
 # pond frames: the large grids and more frames time the same code longer (they took two thirds of a
-# 40-second smoke run).
+# 40-second smoke run). The blocked column's strips are pinned at 128 rows (--strip-rows), which the JSON
+# must echo for each size.
 # cmake -DBENCH=<glint-bench> -DOUT=<json file> [-DMODE=startup_cold] -P bench_smoke.cmake
 # MODE=startup_cold: --only startup --cold-shader-cache --startup-threads 2 instead, which writes the head
 # and start-up only, with the objects created on two threads at once.
@@ -10,7 +11,7 @@ file(REMOVE ${OUT})
 if(MODE STREQUAL "startup_cold")
   set(arguments --only startup --cold-shader-cache --startup-threads 2)
 else()
-  set(arguments --quick --sizes 128,256 --frames 2)
+  set(arguments --quick --sizes 128,256 --frames 2 --strip-rows 128)
 endif()
 execute_process(COMMAND ${BENCH} ${arguments} --validate --json ${OUT} RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
@@ -77,7 +78,12 @@ foreach(i RANGE ${last})
               wavesim_ms_per_step wavesim_bytes wavesim_bytes_per_cell)
     require_positive(wave_step ${i} ${key})
   endforeach()
-  require(wave_step ${i} blocked_strip_rows)  # 0 with the tiles
+  string(JSON rows GET "${json}" wave_step ${i} blocked_strip_rows)
+  if(kernel STREQUAL "strips" AND NOT rows EQUAL 128)
+    message(FATAL_ERROR "${OUT}: wave_step[${i}].blocked_strip_rows = '${rows}', expected 128 (--strip-rows 128)")
+  elseif(kernel STREQUAL "tiles" AND NOT rows EQUAL 0)
+    message(FATAL_ERROR "${OUT}: wave_step[${i}].blocked_strip_rows = '${rows}', expected 0 with the tiles")
+  endif()
   string(JSON size GET "${json}" wave_step ${i} size)
   list(GET expected_sizes ${i} want)
   if(NOT size EQUAL want)
