@@ -118,7 +118,7 @@ float levelHeight(int n, const int slot, const int c) {
 }
 
 // Level s's row r - s (see main).
-void advanceLevel(const int s, const int r, const int gx0, const bool useFactors) {
+void advanceLevel(const int s, const int r, const int gx0) {
   const int gy = r - s;  // the row level s computes
   float next[kLoaded];
   // Columns nearer the loaded border than s are not exact at this level and never read.
@@ -251,17 +251,17 @@ void main() {
     // One call a level, not a loop over s: advanceLevel's loops are bounded by s, and spirv-opt does not
     // unroll a loop whose bound depends on an outer loop's variable. The #if keeps a build's array
     // indices within its levels; kLevels drops the levels above the pipeline's limit.
-    advanceLevel(1, r, gx0, useFactors);
-    if (kLevels >= 2) advanceLevel(2, r, gx0, useFactors);
+    advanceLevel(1, r, gx0);
+    if (kLevels >= 2) advanceLevel(2, r, gx0);
 #if GLINT_WAVE_BLOCK_LEVELS >= 4
-    if (kLevels >= 3) advanceLevel(3, r, gx0, useFactors);
-    if (kLevels >= 4) advanceLevel(4, r, gx0, useFactors);
+    if (kLevels >= 3) advanceLevel(3, r, gx0);
+    if (kLevels >= 4) advanceLevel(4, r, gx0);
 #endif
 #if GLINT_WAVE_BLOCK_LEVELS >= 8
-    if (kLevels >= 5) advanceLevel(5, r, gx0, useFactors);
-    if (kLevels >= 6) advanceLevel(6, r, gx0, useFactors);
-    if (kLevels >= 7) advanceLevel(7, r, gx0, useFactors);
-    if (kLevels >= 8) advanceLevel(8, r, gx0, useFactors);
+    if (kLevels >= 5) advanceLevel(5, r, gx0);
+    if (kLevels >= 6) advanceLevel(6, r, gx0);
+    if (kLevels >= 7) advanceLevel(7, r, gx0);
+    if (kLevels >= 8) advanceLevel(8, r, gx0);
 #endif
 
     // Level `substeps`'s middle row is finished (the slopes need the row after it). Every level is
