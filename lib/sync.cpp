@@ -41,7 +41,7 @@ std::string readerStateProblem(const ContextState& context, const ImageState& st
 std::string handBackProblem(const ContextState& context, const ImageState& after, VkImageLayout heldLayout,
                             std::string_view field, std::string_view image) {
   const std::string name(field);
-  if (after.layout == VK_IMAGE_LAYOUT_UNDEFINED || after.layout == VK_IMAGE_LAYOUT_PREINITIALIZED)
+  if (!keepsContents(after.layout))
     return name + ".layout = " + std::to_string(int(after.layout)) +
            ": it holds no contents in that layout (give the one it is in and is used in next)";
   // A barrier to no stage would order the hand-back before nothing the engine does next.

@@ -19,6 +19,12 @@ inline VkImageSubresourceRange colorRange(uint32_t baseMip = 0, uint32_t mipCoun
   return {VK_IMAGE_ASPECT_COLOR_BIT, baseMip, mipCount, baseLayer, layerCount};
 }
 
+// Whether an image in `layout` still holds its contents (a barrier from UNDEFINED or PREINITIALIZED
+// may discard them).
+inline bool keepsContents(VkImageLayout layout) {
+  return layout != VK_IMAGE_LAYOUT_UNDEFINED && layout != VK_IMAGE_LAYOUT_PREINITIALIZED;
+}
+
 // The stages only a queue family with VK_QUEUE_GRAPHICS_BIT may name in a barrier (the Vulkan spec's
 // table of supported pipeline stages), in core and the KHR and EXT extensions (vendor stages are not
 // checked); glint's queue family always has compute, which covers the rest that glint's callers name

@@ -334,10 +334,6 @@ bool sameSubresource(const EngineImage& a, const EngineImage& b) {
   return a.image == b.image && a.mipLevel == b.mipLevel && a.arrayLayer == b.arrayLayer;
 }
 
-bool keepsContents(VkImageLayout layout) {
-  return layout != VK_IMAGE_LAYOUT_UNDEFINED && layout != VK_IMAGE_LAYOUT_PREINITIALIZED;
-}
-
 // An image glint writes and overwrites whole each record: its old contents are discarded (UNDEFINED),
 // after whatever last touched it.
 ImageState discarding(const ImageState& last) { return {VK_IMAGE_LAYOUT_UNDEFINED, last.stages, last.access}; }
@@ -715,7 +711,7 @@ namespace {
 // contents, and goes back as handBackProblem allows; glint holds it in kSampled between.
 Status checkHandOver(const detail::ContextState& context, const ImageState& before, const ImageState& after,
                      const std::string& field, std::string_view image) {
-  if (!keepsContents(before.layout))
+  if (!detail::keepsContents(before.layout))
     return invalid(field + "Before.layout = " + std::to_string(int(before.layout)) + ": " + std::string(image) +
                    " would be discarded (give the layout it is in)");
   if (std::string problem = detail::queueStagesProblem(context, before.stages, field + "Before"); !problem.empty())
