@@ -342,6 +342,10 @@ struct WaveRow {
   double ratio = 0, fullRatio = 0, blockedRatio = 0;  // medians of per-run ratios (same run)
   uint64_t waveBytes = 0;
   uint32_t stripRows = 0;  // the blocked column's, as WaveSim resolved them (0: not the strips)
+  // The interval after the steps, ms a run (median), with one timestamp's cost: the publish pass, outside
+  // the step columns' intervals, for full and for the blocked column (nothing when its last step
+  // dispatch publishes, inside its interval).
+  double fullPublishMs = 0, blockedPublishMs = 0;
   double cellsPerSecond(double msPerStep) const { return msPerStep > 0 ? double(size) * size / (msPerStep * 1e-3) : 0; }
 };
 
@@ -604,9 +608,9 @@ int main(int argc, char** argv) {
       WaveRow row;
       row.size = size;
       const double cells = double(size) * size;
-      // About 2^25 cell steps a run, but at least 32 steps: with blocking the last dispatch of a run also
-      // publishes the surface (the one-step columns publish outside their interval), and at 2048^2 the
-      // 8 steps a run of 2^25 would be a single dispatch carrying a whole publish. --quick takes an
+      // About 2^25 cell steps a run, but at least 32 steps: where the last blocked dispatch of a run also
+      // publishes the surface (a limit of 2, or the tiles; the other columns publish outside their
+      // interval), 8 steps a run at 2048^2 would be a single dispatch carrying a whole publish. --quick takes an
       // eighth, but never fewer than one full blocked dispatch: a blocked dispatch costs the same for
       // any step count up to its limit, so 4 steps at 8 a dispatch showed blocking at half its rate.
       const uint32_t steps = std::clamp<uint32_t>(uint32_t((1u << 25) / cells), 32, 400);
@@ -629,9 +633,12 @@ int main(int argc, char** argv) {
       take(full.setObstacles(rockMask(size)), "setObstacles");
       take(blocked.setObstacles(rockMask(size)), "setObstacles");
       BareStep bare(gpu, size);
-      auto runWave = [&](glint::WaveSim& sim, uint32_t steps) {
+      // The steps' interval; the publish pass's after it into *publishMs (recordSteps' second interval).
+      auto runWave = [&](glint::WaveSim& sim, uint32_t steps, std::vector<double>* publishMs = nullptr) {
         const glint::WaveTimestamps stamps{clock.pool(), 0};
-        return clock.timed(3, [&](VkCommandBuffer cmd) { sim.recordSteps(cmd, steps, &stamps); })[0];
+        const std::vector<double> ms = clock.timed(3, [&](VkCommandBuffer cmd) { sim.recordSteps(cmd, steps, &stamps); });
+        if (publishMs != nullptr) publishMs->push_back(ms[1]);
+        return ms[0];
       };
       auto runBare = [&](uint32_t steps) {
         return clock.around([&](VkCommandBuffer cmd) { bare.record(cmd, steps); });
@@ -640,12 +647,12 @@ int main(int argc, char** argv) {
       runWave(full, row.gpuSteps);
       runWave(blocked, row.gpuSteps);
       runBare(row.gpuSteps);
-      std::vector<double> bareMs, waveMs, fullMs, blockedMs, ratios, fullRatios, blockedRatios;
+      std::vector<double> bareMs, waveMs, fullMs, blockedMs, ratios, fullRatios, blockedRatios, fullPublish, blockedPublish;
       for (uint32_t r = 0; r < runs; ++r) {
         const double b = runBare(row.gpuSteps) / row.gpuSteps;
         const double w = runWave(plain, row.gpuSteps) / row.gpuSteps;
-        const double f = runWave(full, row.gpuSteps) / row.gpuSteps;
-        const double k = runWave(blocked, row.gpuSteps) / row.gpuSteps;
+        const double f = runWave(full, row.gpuSteps, &fullPublish) / row.gpuSteps;
+        const double k = runWave(blocked, row.gpuSteps, &blockedPublish) / row.gpuSteps;
         blockedMs.push_back(k);
         blockedRatios.push_back(b / k);
         bareMs.push_back(b);
@@ -661,6 +668,8 @@ int main(int argc, char** argv) {
       row.fullRatio = median(fullRatios);
       row.blockedMsPerStep = median(blockedMs);
       row.blockedRatio = median(blockedRatios);
+      row.fullPublishMs = median(fullPublish);
+      row.blockedPublishMs = median(blockedPublish);
 
       glint::reference::WaveParameters parameters;
       parameters.width = parameters.height = size;
@@ -880,6 +889,16 @@ int main(int argc, char** argv) {
           stripRows += (stripRows.empty() ? "" : ", ") + std::to_string(row.size) + "^2: " + std::to_string(row.stripRows);
       if (!stripRows.empty())
         std::printf("  (the blocked column's strips, rows each, stripRows = %u: %s)\n", options.stripRows, stripRows.c_str());
+      std::string publishes;
+      for (const WaveRow& row : rows) {
+        char pair[64];
+        std::snprintf(pair, sizeof pair, "%u^2: %.3f / %.3f", row.size, std::max(0.0, row.fullPublishMs - timestampOverheadMs),
+                      std::max(0.0, row.blockedPublishMs - timestampOverheadMs));
+        publishes += (publishes.empty() ? "" : ", ") + std::string(pair);
+      }
+      std::printf("  (the publish pass after a run's steps, outside the step columns, full / blocked ms, timestamp cost "
+                  "removed; 0 when the last step dispatch publishes, inside the blocked column: %s)\n",
+                  publishes.c_str());
       std::printf("1280 x 720 pond frame, 128 x 128 seed grid, median of %u frames: simulation %.3f ms + publish %.3f ms "
                   "= %.3f ms of %.2f ms (%.2f%%), each stage with one timestamp's cost (the pond asks for "
                   "substepsPerDispatch = %u)\n",
@@ -911,11 +930,13 @@ int main(int argc, char** argv) {
                   "    {\"size\": %u, \"steps\": %u, \"bare_cells_per_s\": %.6g, \"wavesim_cells_per_s\": %.6g, "
                   "\"wavesim_full_cells_per_s\": %.6g, \"cpu_reference_cells_per_s\": %.6g, \"wavesim_over_bare\": %.4f, "
                   "\"wavesim_full_over_bare\": %.4f, \"wavesim_blocked_cells_per_s\": %.6g, \"wavesim_blocked_over_bare\": %.4f, "
-                  "\"blocked_strip_rows\": %u, \"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
+                  "\"blocked_strip_rows\": %u, \"full_publish_ms\": %.6g, \"blocked_publish_ms\": %.6g, "
+                  "\"wavesim_ms_per_step\": %.6g, \"wavesim_bytes\": %llu, "
                   "\"wavesim_bytes_per_cell\": %.4f}%s\n",
                   row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep), row.cellsPerSecond(row.waveMsPerStep),
                   row.cellsPerSecond(row.waveFullMsPerStep), row.cellsPerSecond(row.cpuMsPerStep), row.ratio, row.fullRatio,
                   row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio, row.stripRows,
+                  std::max(0.0, row.fullPublishMs - timestampOverheadMs), std::max(0.0, row.blockedPublishMs - timestampOverheadMs),
                   row.waveMsPerStep, (unsigned long long)row.waveBytes,
                   double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
         }

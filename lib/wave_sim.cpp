@@ -110,6 +110,10 @@ struct Derived {
   // workgroup's row, and rows a strip walks (WaveSimDesc::stripRows resolved).
   uint32_t stripGroup = 0;
   uint32_t stripRows = 0;
+  // The blocked step lands the footprints in its first dispatch and publishes the surface in its last,
+  // so that a frame of few steps is one dispatch: the tiles, and the strips' builds of up to
+  // kWaveStripsFrameLevels levels. Otherwise the disturbance and publish passes do it, as without blocking.
+  bool blockedFrame = false;
 };
 
 // WaveSimDesc::stripRows = 0 on a device whose strips run `group` to a workgroup: the tallest strips
@@ -259,6 +263,8 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
     derived.stripGroup = cpuDevice ? 8 : 64;
     derived.stripRows = desc.stripRows != 0 ? desc.stripRows : automaticStripRows(desc, derived.stripGroup, cpuDevice);
   }
+  derived.blockedFrame = derived.substeps > 1 && (derived.blockedKernel == WaveBlockedKernel::sharedTiles ||
+                                                  derived.substeps <= gpu::kWaveStripsFrameLevels);
   // Storage images a pipeline binds: the blocked step 6, the disturbance pass 4 (5 with a blend image),
   // the one-step pass and the publish 3. Vulkan guarantees 4 per stage.
   const uint32_t storageImages = derived.substeps > 1 ? 6 : desc.blendFormat != VK_FORMAT_UNDEFINED ? 5 : 4;
@@ -947,10 +953,12 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
     // 4 + 3), since each dispatch pays for its halo.
     uint32_t dispatches = detail::divideRoundingUp(count, derived.substeps);
     uint32_t remaining = count;
-    // Every blocked dispatch binds the surface for writing (only the last one writes it), so it is in
-    // GENERAL throughout, its earlier readers done.
-    const VkImageMemoryBarrier2 toWrite = detail::imageBarrier(surfaceImage.image, surfaceBefore(), write);
-    detail::pipelineBarrier(vk, cmd, std::span(&toWrite, 1));
+    // When the last dispatch publishes, every dispatch binds the surface for writing, so it is in GENERAL
+    // throughout, its earlier readers done. (A build that never publishes does not use the binding.)
+    if (publishToo) {
+      const VkImageMemoryBarrier2 toWrite = detail::imageBarrier(surfaceImage.image, surfaceBefore(), write);
+      detail::pipelineBarrier(vk, cmd, std::span(&toWrite, 1));
+    }
     for (uint32_t d = 0; d < dispatches; ++d) {
       const uint32_t n = detail::divideRoundingUp(remaining, dispatches - d);
       const bool firstDispatch = d == 0, lastDispatch = d + 1 == dispatches;
@@ -973,8 +981,10 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
       current = (current & 2) ^ 2;
       remaining -= n;
     }
-    const VkImageMemoryBarrier2 toReaders = detail::imageBarrier(surfaceImage.image, write, desc.publishedState);
-    detail::pipelineBarrier(vk, cmd, std::span(&toReaders, 1));
+    if (publishToo) {
+      const VkImageMemoryBarrier2 toReaders = detail::imageBarrier(surfaceImage.image, write, desc.publishedState);
+      detail::pipelineBarrier(vk, cmd, std::span(&toReaders, 1));
+    }
     steps += count;
     return;
   }
@@ -1045,14 +1055,15 @@ void WaveSim::State::recordFrame(VkCommandBuffer cmd, uint32_t count, const Wave
     detail::pipelineBarrier(vk, cmd, {}, std::span(&previous, 1));
   }
   const bool stateReplaced = upload(cmd, slot);
-  // With blocking, footprints land in the first step dispatch and the last one publishes: a frame of
-  // steps is then as many dispatches as its steps need (one for the seed's two) and nothing else.
-  const bool blocking = derived.substeps > 1 && count > 0;
-  const Landing landing = disturbances(cmd, slot, stateReplaced, blocking);
+  // With a blocked step that does (Derived::blockedFrame), footprints land in the first step dispatch and
+  // the last one publishes: a frame of steps is then as many dispatches as its steps need (one for the
+  // seed's two) and nothing else.
+  const bool inSteps = derived.blockedFrame && count > 0;
+  const Landing landing = disturbances(cmd, slot, stateReplaced, inSteps);
   if (landing.dispatched && count > 0) detail::computeToComputeBarrier(vk, cmd);
-  runSteps(cmd, count, landing, blocking);
+  runSteps(cmd, count, landing, inSteps);
   stamp(1);
-  if (!blocking && (first || landing.dispatched || stateReplaced || count > 0)) publishSurface(cmd);
+  if (!inSteps && (first || landing.dispatched || stateReplaced || count > 0)) publishSurface(cmd);
   stamp(2);
 
   // The counter: the steps' atomics, then a copy into this frame's read-back slot for the host.

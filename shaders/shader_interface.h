@@ -80,6 +80,12 @@ GLINT_CONST uint kWaveBlockFlagFootprints = 8;  // add the queued footprints to 
 GLINT_CONST uint kWaveBlockStrip = 16;
 GLINT_CONST uint kWaveBlockRows = 64;
 GLINT_CONST uint kWaveMaxSubsteps = 8;
+// The strips' builds of at most this many levels also land the footprints (kWaveBlockFlagFootprints) and
+// publish the surface (kWaveBlockFlagPublish), so that a frame of few steps is one dispatch; the deeper
+// builds leave both to the disturbance and publish passes. On lavapipe the loop that skips the publish
+// in the dispatches that do not publish, and the landing's code, made those dispatches take about 1.5
+// times as long (examples/bench/README.md, 2026-12-21, late evening).
+GLINT_CONST uint kWaveStripsFrameLevels = 2;
 // The GPU kernel (wave_step_tiled.comp): each kWaveGroupSize-square workgroup advances a kWaveBlockTile-
 // square tile in shared memory by up to kWaveTileMaxSubsteps steps, loaded with a halo of up to
 // kWaveTileMaxSubsteps + 1 cells.

@@ -42,8 +42,10 @@
 // reads the first row's value).
 //
 // Optional, by pc.flags: count non-finite heights of the strip as it loads (the first dispatch of a
-// record), land the queued footprints (drops, bodies) as it loads (as wave_disturb.glsl adds them),
-// read the cell factors (sponge, obstacles), and publish the surface (as wave_publish.comp).
+// record), read the cell factors (sponge, obstacles), and in the two-level builds (kFrame) land the
+// queued footprints (drops, bodies) as it loads (as wave_disturb.glsl adds them) and publish the
+// surface (as wave_publish.comp). The deeper builds leave those two to their passes: their code, though
+// skipped at run time, made every dispatch take about 1.5 times as long (examples/bench/README.md).
 
 layout(binding = 0, r32f) uniform readonly image2D heightNow;
 layout(binding = 1, r32f) uniform readonly image2D heightPrev;
@@ -70,6 +72,10 @@ const int kMax = GLINT_WAVE_BLOCK_LEVELS;
 layout(constant_id = kWaveSpecBlockLevels) const int kLevels = kMax;
 const int kHalo = kMax + 1;
 const int kLoaded = kStrip + 2 * kHalo;
+// Whether this build lands the footprints and publishes the surface (kWaveStripsFrameLevels). A constant:
+// spirv-opt removes the code of a build that does not, which is what makes that build faster (any loop
+// in the row loop costs every row, even one that no invocation enters).
+const bool kFrame = kMax <= int(kWaveStripsFrameLevels);
 
 // heights[s][k][c]: level s (0: h as loaded, s: after s substeps) of column c, at rows (newest - 2,
 // newest - 1, newest) for k = 0, 1, 2, where level s's newest row is s rows above the newest loaded one.
@@ -219,7 +225,7 @@ void main() {
       h[c] = obstacle ? 0.0 : h[c];
       hp[c] = obstacle ? 0.0 : hp[c];
     }
-    if (land) {
+    if (kFrame && land) {
       float delta[kLoaded];
       [[unroll]] for (int c = 0; c < kLoaded; ++c) delta[c] = 0.0;
       [[dont_unroll]] for (uint f = 0u; f < pc.footprintCount; ++f) {
@@ -282,7 +288,7 @@ void main() {
       }
       // A loop that runs once or never rather than an if: lavapipe skips a loop that no invocation
       // enters, while it runs an if's body masked (the surface stores would cost as much as real ones).
-      [[dont_unroll]] for (uint once = publish ? 0u : 1u; once < 1u; ++once) {
+      if (kFrame) [[dont_unroll]] for (uint once = publish ? 0u : 1u; once < 1u; ++once) {
         [[unroll]] for (int c = kHalo; c < kHalo + kStrip; ++c) {
           const int gx = gx0 + c;
           if (gx < kWidth) {

@@ -30,16 +30,21 @@
 //   3. lands the disturbances (one dispatch over the rectangle they touch, or the whole grid when the
 //      blend image or a new mask is involved): queued drops, moved bodies, the blend image (added, then
 //      cleared); obstacle cells are held at 0. A new mask (and the first record) also bakes the cell
-//      factors the steps read (sponge factor, obstacle mark). With blocking on and steps to run, drops
-//      and bodies alone need no dispatch of their own: the first step dispatch lands them;
+//      factors the steps read (sponge factor, obstacle mark). With a limit of 2 (or the tiles, 2..4) and
+//      steps to run, drops and bodies alone need no dispatch of their own: the first step dispatch lands
+//      them;
 //   4. runs the steps with a compute-to-compute barrier between dispatches, whatever the boundary modes
 //      (an absorbing edge cell is computed by its inward neighbour): one dispatch per step when the
 //      resolved limit, substepsPerDispatch(), is 1 (automatic, 0, resolves to 1 today), else
 //      ceil(steps / limit) blocked dispatches;
 //   5. publishes the surface (when anything changed) and leaves it in WaveSimDesc::publishedState; with
-//      blocking the last step dispatch does it (the surface is in GENERAL during the step dispatches);
+//      a limit of 2 (or the tiles) the last step dispatch does it (the surface is in GENERAL during the
+//      step dispatches);
 //   6. copies the non-finite counter into this frame's slot of a host-visible ring.
-// The seed's frame (two steps, a moving body, drops) is one dispatch with blocking (2..8), four without.
+// The seed's frame (two steps, a moving body, drops) is one dispatch with a limit of 2 (or the tiles),
+// four without blocking. The register strips' deeper builds (limits 3..8) leave the landing and the
+// publish to their passes: on lavapipe the code for them made every step dispatch take about 1.5 times
+// as long, where the publish pass costs about two to three one-step dispatches (README, Performance).
 // It leaves the compute bind point to the engine to rebind: the pipeline, the push constants and every
 // descriptor set (glint binds its set 0 with its own pipeline layout, which disturbs the sets bound with
 // an incompatible one). Graphics state is untouched.
@@ -242,8 +247,9 @@ struct WaveObstacleImage {
 
 // Optional GPU timestamps around what record() does, for the engine's profiler: record() writes
 // query firstQuery at its start, firstQuery + 1 when the disturbances and steps are done (the
-// simulation) and firstQuery + 2 when the surface is published (stage: all commands). With blocking the
-// last step dispatch publishes, so both come after it: the publish counts as simulation. The engine owns
+// simulation) and firstQuery + 2 when the surface is published (stage: all commands). Where the last
+// step dispatch publishes (a limit of 2, or the tiles), both come after it: the publish counts as
+// simulation. The engine owns
 // the timestamp query pool and resets those three queries before the record.
 struct WaveTimestamps {
   VkQueryPool pool = VK_NULL_HANDLE;
