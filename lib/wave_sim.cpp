@@ -251,8 +251,8 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
                                 ? WaveBlockedKernel::sharedTiles
                                 : WaveBlockedKernel::registerStrips;
   // Automatic is one step per dispatch for now: on lavapipe the register strips are slower than it at 2
-  // steps a dispatch and faster at 4 and 8 from 512^2 up (most at 8), but cost 35-77 ms more to
-  // create at 2 and 4 and about 2.7 times that at 8, which an engine should choose to pay; the tiles
+  // steps a dispatch and faster at 4 and 8 from 512^2 up (most at 8), but cost 35-43 ms more to
+  // create at 2 and 4 and about 110 ms at 8, which an engine should choose to pay; the tiles
   // run slowly there (see WaveSimDesc::substepsPerDispatch); no GPU has been measured.
   if (derived.substeps == 0) derived.substeps = 1;
   if (derived.substeps > 1 && derived.blockedKernel == WaveBlockedKernel::registerStrips) {

@@ -84,10 +84,10 @@ enum class WaveBlockedKernel : uint32_t {
   // Each invocation advances a strip of 16 columns and 64 to 256 rows (WaveSimDesc::stripRows) in
   // registers, loading it once with a halo of one cell more than the steps its build can take on each
   // side (builds of 2, 4 and 8 levels: the fewest that cover the limit). Made for CPU devices: on
-  // lavapipe, from 512^2 up, it runs at 1.0-2.8 times the bare stencil at 4 steps a dispatch (as the
-  // machine's state goes), and at 8 steps 1.5-2.7 times in the fast states of 2026-12-21 and 1.7-4.4
-  // in slow ones (README, Performance); its pipeline takes 56-77 ms to create with 4 levels, about 2.7
-  // times that with 8. On a GPU its windows (several hundred floats an invocation) spill: for NAVI21
+  // lavapipe, from 512^2 up, in the fastest state of 2026-12-21, it runs at 2.1-3.0 times the bare
+  // stencil at 4 steps a dispatch and 2.9-3.8 at 8 (README, Performance; earlier, slower states gave
+  // 1.0-2.8 and 1.7-4.4, before the deeper builds left the landing and publish to their passes); its
+  // WaveSim creates in about 43 ms with 4 levels and 110 ms with 8 (Mesa's cache off). On a GPU its windows (several hundred floats an invocation) spill: for NAVI21
   // the four-level build takes all 256 VGPRs and 1446 scratch accesses.
   // Its arithmetic loses `precise` in spirv-opt's loop unrolling (SPIRV-Tools 2023.1 drops decorations
   // from unrolled copies), after which spirv-opt fuses some multiplies into adds (GLSL.std.450 Fma).
@@ -150,17 +150,19 @@ struct WaveSimDesc {
   uint32_t framesInFlight = 2;
 
   // Temporal blocking: how many steps one dispatch may advance. 0 (automatic): currently 1 on every
-  // device: on lavapipe the register strips are slow to create (56-77 ms, against 11-13 ms for all of
+  // device: on lavapipe the register strips are slow to create (35-110 ms, against 11-13 ms for all of
   // the one-step path's pipelines), which an engine should choose to pay, and the tiles are slow to
   // run; GPUs are unmeasured. 1: one dispatch per step (two height images).
   // 2..8 (2..4 with the shared tiles): the blocked step (blockedKernel) advances the grid that many
   // steps a dispatch and writes it to a second pair of height images (two more R32F images, 8 bytes per
   // cell; the pair stateImages() names alternates). With the register strips on lavapipe, from 512^2
-  // up, that is 1.0-2.8 times the bare stencil's cells per second at 4 steps a dispatch and 1.5-4.4 at 8
-  // (glint-bench; the ratio moves with the machine's state), against 1.2-1.4 for the one-step path. A
-  // strip dispatch costs about the same for any step count up to its build's levels (2, 4 or 8), so
-  // those limits pay best, and 8 best of all for large grids, at about 2.7 times the four-level build's
-  // time to create. One dispatch a frame
+  // up, that is 2.1-3.0 times the bare stencil's cells per second at 4 steps a dispatch and 2.9-3.8 at 8
+  // in the fastest state measured (glint-bench; the ratio moves with the machine's state), against
+  // 1.2-1.5 for the one-step path. A strip dispatch costs about the same for any step count up to its
+  // build's levels (2, 4 or 8), so those limits pay best, and 8 best of all for large grids, at about
+  // 2.5 times the four-level build's time to create. With a limit of 2 (or the tiles) the step dispatches
+  // also land drops and bodies and publish (record(), above); the deeper strips leave that to the
+  // disturbance and publish passes, which cost them less than carrying that code. One dispatch a frame
   // also keeps a small grid's frame short on lavapipe, where each dispatch after a long draw starts
   // cold. GPUs are unmeasured.
   // Every boundary mode, obstacles, damping and disturbances work either way, and the results are the
