@@ -132,6 +132,11 @@ uint32_t automaticStripRows(const WaveSimDesc& desc, uint32_t group, bool cpuDev
   return gpu::kWaveBlockRows;
 }
 
+// The register strips' build that covers a limit of `substeps` steps a dispatch: the one with the fewest
+// levels of 2, 4 and 8 (GLINT_WAVE_BLOCK_LEVELS). Its level count is what decides whether it lands the
+// footprints and publishes (kWaveStripsFrameLevels; the shader's kFrame), so both sides ask this.
+uint32_t stripBuildLevels(uint32_t substeps) { return substeps <= 2 ? 2 : substeps <= 4 ? 4 : gpu::kWaveMaxSubsteps; }
+
 Status checkEdges(const WaveSimDesc& desc) {
   const WaveEdges& e = desc.edges;
   const struct {
@@ -251,8 +256,9 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
                                 ? WaveBlockedKernel::sharedTiles
                                 : WaveBlockedKernel::registerStrips;
   // Automatic is one step per dispatch for now: on lavapipe the register strips are slower than it at 2
-  // steps a dispatch and faster at 4 and 8 from 512^2 up (most at 8), but cost 35-43 ms more to
-  // create at 2 and 4 and about 110 ms at 8, which an engine should choose to pay; the tiles
+  // steps a dispatch and faster at 4 and 8 from 512^2 up (most at 8), but a WaveSim with them takes
+  // 35-45 ms to create at 2 and 4 and about 110 ms at 8 (11-13 ms without), which an engine should
+  // choose to pay; the tiles
   // run slowly there (see WaveSimDesc::substepsPerDispatch); no GPU has been measured.
   if (derived.substeps == 0) derived.substeps = 1;
   if (derived.substeps > 1 && derived.blockedKernel == WaveBlockedKernel::registerStrips) {
@@ -264,7 +270,7 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
     derived.stripRows = desc.stripRows != 0 ? desc.stripRows : automaticStripRows(desc, derived.stripGroup, cpuDevice);
   }
   derived.blockedFrame = derived.substeps > 1 && (derived.blockedKernel == WaveBlockedKernel::sharedTiles ||
-                                                  derived.substeps <= gpu::kWaveStripsFrameLevels);
+                                                  stripBuildLevels(derived.substeps) <= gpu::kWaveStripsFrameLevels);
   // Storage images a pipeline binds: the blocked step 6, the disturbance pass 4 (5 with a blend image),
   // the one-step pass and the publish 3. Vulkan guarantees 4 per stage.
   const uint32_t storageImages = derived.substeps > 1 ? 6 : desc.blendFormat != VK_FORMAT_UNDEFINED ? 5 : 4;
@@ -634,10 +640,11 @@ Status WaveSim::State::createPipelines() {
       kernel.blockLevels = int32_t(derived.substeps);
       kernel.blockRows = int32_t(derived.stripRows);
       const bool absorbing = anyEdge(WaveBoundary::absorbing);
-      if (derived.substeps == 2)
+      const uint32_t levels = stripBuildLevels(derived.substeps);
+      if (levels == 2)
         blockedShader = absorbing ? std::span<const uint32_t>(spirv::wave_step_blocked_two_levels_comp)
                                   : std::span<const uint32_t>(spirv::wave_step_blocked_two_levels_no_absorbing_comp);
-      else if (derived.substeps <= 4)
+      else if (levels == 4)
         blockedShader = absorbing ? std::span<const uint32_t>(spirv::wave_step_blocked_comp)
                                   : std::span<const uint32_t>(spirv::wave_step_blocked_no_absorbing_comp);
       else
@@ -842,8 +849,9 @@ bool WaveSim::State::upload(VkCommandBuffer cmd, uint32_t slot) {
 }
 
 // Lands drops, moved bodies, the blend image and new obstacles, and bakes the cell factors when they
-// are out of date. With mayDefer (a blocked step follows in this record), footprints alone are left to
-// that step, which adds them as it loads its strips or tiles: one dispatch fewer.
+// are out of date. With mayDefer (a blocked step that lands them follows in this record:
+// Derived::blockedFrame), footprints alone are left to that step, which adds them as it loads its
+// strips or tiles: one dispatch fewer.
 WaveSim::State::Landing WaveSim::State::disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateReplaced,
                                                      bool mayDefer) {
   const detail::VulkanFunctions& vk = context->vk;

@@ -2,8 +2,8 @@
 // none of Mur's edge code (see kAbsXMin). GLINT_WAVE_BLOCK_LEVELS: the most steps a dispatch of this
 // build advances, 2, 4 (the default) or kWaveMaxSubsteps = 8. The halo is one cell more than that, so a
 // build with fewer levels has less code to create and fewer cells to load a row; lavapipe creates the
-// eight-level build in about 2.7 times the time of the four-level one, and it runs faster per step,
-// since its loads and stores are paid once per 8 steps (examples/bench/README.md, 2026-12-20).
+// eight-level build in about 2.5 times the time of the four-level one, and it runs faster per step,
+// since its loads and stores are paid once per 8 steps (examples/bench/README.md).
 #ifndef GLINT_WAVE_STEP_BLOCKED_GLSL
 #define GLINT_WAVE_STEP_BLOCKED_GLSL
 

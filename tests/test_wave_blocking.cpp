@@ -27,7 +27,8 @@ struct Setup {
   WaveEdges edges;
   bool everything = false;  // obstacles, drops and a body
   bool blend = false;       // and the blend image (which lands them in the disturbance pass; without
-                            // it, the first blocked dispatch lands them)
+                            // it, the first blocked dispatch lands them at a limit of 2 and with the
+                            // tiles, the disturbance pass over their rectangle otherwise)
   uint32_t width = 161, height = 65;  // see compare
   uint32_t stripRows = 64;            // WaveSimDesc::stripRows: the strips' rows, and where rows of them meet
 };
@@ -102,8 +103,9 @@ void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
   const std::vector<float> h0 = test::randomField(desc.width, desc.height, 11, 1.0f);
   const std::vector<float> hp0 = test::randomField(desc.width, desc.height, 12, 0.9f);
   for (WaveSim* sim : sims) GLINT_REQUIRE_OK(sim->setState(h0, hp0));
-  // Dispatches of 1 to 4 steps; the surface is compared after every frame, since each record's last
-  // dispatch publishes (with a limit of 4, frames of 4 and 8 steps publish from a 4-step dispatch).
+  // Dispatches of 1 to 4 steps; the surface is compared after every frame, since each record publishes,
+  // from its last dispatch at a limit of 2 and with the tiles (with a limit of 4, frames of 4 and 8
+  // steps publish from a 4-step dispatch), else with the publish pass.
   const uint32_t stepsPerFrame[] = {7, 1, 2, 4, 5, 0, 3, 9, 2, 6, 8};
   size_t surfaceDifferences = 0;  // summed over the frames
   uint32_t total = 0;
@@ -151,6 +153,77 @@ void compare(const Setup& setup, uint32_t substeps, WaveBlockedKernel kernel) {
 }
 
 }  // namespace
+
+namespace {
+
+// vkCmdDispatch through a Context whose device entry points are the device's own but for this one, which
+// counts the dispatches glint records and then makes them: how many dispatches a frame takes.
+PFN_vkGetDeviceProcAddr gRealDeviceProcAddr = nullptr;
+PFN_vkCmdDispatch gRealCmdDispatch = nullptr;
+uint32_t gDispatches = 0;
+
+VKAPI_ATTR void VKAPI_CALL countingCmdDispatch(VkCommandBuffer cmd, uint32_t x, uint32_t y, uint32_t z) {
+  ++gDispatches;
+  gRealCmdDispatch(cmd, x, y, z);
+}
+
+VKAPI_ATTR PFN_vkVoidFunction VKAPI_CALL countingDeviceProcAddr(VkDevice device, const char* function) {
+  if (std::strcmp(function, "vkCmdDispatch") == 0) return reinterpret_cast<PFN_vkVoidFunction>(&countingCmdDispatch);
+  return gRealDeviceProcAddr(device, function);
+}
+
+}  // namespace
+
+// Where the blocked step lands the footprints and publishes (the register strips at a limit of 2, the
+// seed's frame in one dispatch; the tiles), and where the disturbance and publish passes do (the
+// strips' deeper builds, whose step ran about 1.5 times as long with that code in it). The results
+// are the same either way (the tests above), so only the dispatch count tells them apart.
+TEST_CASE("a frame of two steps with a drop is one dispatch where the blocked step lands and publishes", "[wave]") {
+  test::GpuTest gpu;
+  ContextDesc contextDesc = test::device().contextDesc();
+  gRealDeviceProcAddr =
+      contextDesc.getDeviceProcAddr != nullptr ? contextDesc.getDeviceProcAddr : test::device().getDeviceProcAddr();
+  gRealCmdDispatch = reinterpret_cast<PFN_vkCmdDispatch>(gRealDeviceProcAddr(test::device().device(), "vkCmdDispatch"));
+  REQUIRE(gRealCmdDispatch != nullptr);
+  contextDesc.getDeviceProcAddr = &countingDeviceProcAddr;
+  Result<Context> context = Context::create(contextDesc);
+  GLINT_REQUIRE_OK(context);
+
+  struct Case {
+    uint32_t substeps;
+    WaveBlockedKernel kernel;
+    uint32_t withDrop, withoutDrop;  // dispatches of a later frame of 2 steps
+  };
+  const Case cases[] = {
+      {1, WaveBlockedKernel::automatic, 4, 3},      // disturbance pass, two steps, publish pass
+      {2, WaveBlockedKernel::registerStrips, 1, 1}, // the two-level strips do it all
+      {4, WaveBlockedKernel::registerStrips, 3, 2}, // disturbance pass, one blocked dispatch, publish pass
+      {8, WaveBlockedKernel::registerStrips, 3, 2},
+      {2, WaveBlockedKernel::sharedTiles, 1, 1},
+      {4, WaveBlockedKernel::sharedTiles, 1, 1},
+  };
+  for (const Case& c : cases) {
+    INFO("substepsPerDispatch = " << c.substeps << ", kernel " << kernelName(c.kernel));
+    WaveSimDesc desc;
+    desc.width = 80;
+    desc.height = 72;
+    desc.substepsPerDispatch = c.substeps;
+    desc.blockedKernel = c.kernel;
+    Result<WaveSim> sim = WaveSim::create(*context, desc);
+    GLINT_REQUIRE_OK(sim);
+    auto frame = [&](bool drop) {
+      if (drop) GLINT_REQUIRE_OK(sim->addDrop({40.5f, 30.2f, 4.0f, 0.3f}));
+      gDispatches = 0;
+      GLINT_REQUIRE_OK(test::device().submit([&](VkCommandBuffer cmd) { sim->recordSteps(cmd, 2); }));
+      return gDispatches;
+    };
+    frame(false);  // the first record also clears and bakes (a whole-grid disturbance pass)
+    CHECK(frame(true) == c.withDrop);
+    CHECK(frame(false) == c.withoutDrop);
+    const std::vector<glm::vec4> surface = test::readSurface(*sim);
+    CHECK(surface[size_t(30) * desc.width + 40].x != 0.0f);  // the drop landed and was published
+  }
+}
 
 // recordSteps takes any uint32_t count: its blocked dispatch count, ceil(count / limit), must not wrap
 // (it did near UINT32_MAX: 0 dispatches for 2^32 - 1 steps, the surface published unwritten).
@@ -208,7 +281,7 @@ TEST_CASE("blocked steps equal one step per dispatch bit for bit with obstacles,
   // specialization constant, and a limit of 2 has its own two-level builds; for the tiles, they bring
   // dispatches of 1 and 2 steps that do not publish) with the set-up that has every kind of edge, and
   // the strips' two-level build without Mur's edges with the periodic one. Each four-level strip
-  // pipeline costs about 60 ms to create on lavapipe (an eight-level one about 2.7 times that), and
+  // pipeline costs about 45 ms to create on lavapipe (an eight-level one about 2.5 times that), and
   // several times that to compile on a machine whose shader cache is cold; a tile pipeline about 15 ms.
   for (WaveBlockedKernel kernel : {WaveBlockedKernel::registerStrips, WaveBlockedKernel::sharedTiles}) {
     for (const Setup& setup : setups) compare(setup, 4, kernel);

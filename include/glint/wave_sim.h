@@ -85,8 +85,9 @@ enum class WaveBlockedKernel : uint32_t {
   // registers, loading it once with a halo of one cell more than the steps its build can take on each
   // side (builds of 2, 4 and 8 levels: the fewest that cover the limit). Made for CPU devices: on
   // lavapipe, from 512^2 up, in the fastest state of 2026-12-21, it runs at 2.1-3.0 times the bare
-  // stencil at 4 steps a dispatch and 2.9-3.8 at 8 (README, Performance; earlier, slower states gave
-  // 1.0-2.8 and 1.7-4.4, before the deeper builds left the landing and publish to their passes); its
+  // stencil at 4 steps a dispatch and 2.9-3.8 at 8 (README, Performance; before the deeper builds left
+  // the landing and publish to their passes, 1.0-2.8 at 4 steps, and at 8 steps 1.5-2.7 in fast states
+  // and 1.7-4.4 in slow ones); its
   // WaveSim creates in about 43 ms with 4 levels and 110 ms with 8 (Mesa's cache off). On a GPU its windows (several hundred floats an invocation) spill: for NAVI21
   // the four-level build takes all 256 VGPRs and 1446 scratch accesses.
   // Its arithmetic loses `precise` in spirv-opt's loop unrolling (SPIRV-Tools 2023.1 drops decorations
