@@ -573,6 +573,7 @@ struct Specialization {
   uint32_t side;    // single pass: invocations a side of the workgroup
   uint32_t levelCount;
   VkBool32 tileEdges;
+  VkBool32 allTilesInterior;  // both sides multiples of the tile size (toksvig_mips_single_pass.glsl)
 };
 
 // Whether a tile level's last column or row takes a virtual texel from beyond its tile
@@ -599,6 +600,8 @@ Status ToksvigMipGenerator::State::createPipeline() {
   specialization.side = gpu::kToksvigMipTileSize / blockSide;
   specialization.levelCount = levels;
   specialization.tileEdges = hasTileEdges(desc.width, desc.height, levels);
+  specialization.allTilesInterior =
+      desc.width % gpu::kToksvigMipTileSize == 0 && desc.height % gpu::kToksvigMipTileSize == 0;
   const VkSpecializationMapEntry entries[] = {
       {0, offsetof(Specialization, decode), sizeof(uint32_t)},
       {1, offsetof(Specialization, roughness), sizeof(uint32_t)},
@@ -607,6 +610,7 @@ Status ToksvigMipGenerator::State::createPipeline() {
       {4, offsetof(Specialization, side), sizeof(uint32_t)},
       {5, offsetof(Specialization, levelCount), sizeof(uint32_t)},
       {6, offsetof(Specialization, tileEdges), sizeof(VkBool32)},
+      {7, offsetof(Specialization, allTilesInterior), sizeof(VkBool32)},
   };
   detail::ComputePipelineDesc pipelineDesc;
   pipelineDesc.name = desc.path == MipPath::singlePass ? "Toksvig mips (single pass)" : "Toksvig mips (per level)";

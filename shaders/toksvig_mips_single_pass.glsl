@@ -46,6 +46,10 @@ layout(constant_id = 4) const uint kSide = 16u;  // 64 / (4 kBlocks), the workgr
 // power-of-two map; then the edge lists are never written or read).
 layout(constant_id = 5) const uint kLevelCount = kToksvigMipMaxLevels;
 layout(constant_id = 6) const bool kTileEdgesConstant = true;
+// Whether every tile lies wholly inside the image (both sides multiples of kToksvigMipTileSize, as most
+// maps' are): then no texel of the tile levels needs a bounds test or lies outside its level's grid,
+// and lavapipe, which runs both sides of every test, runs none of them (about 9% of a 2048^2 chain).
+layout(constant_id = 7) const bool kAllTilesInterior = false;
 // The _no_edges builds (GLINT_TOKSVIG_NO_TILE_EDGES), for maps without tile edges, hold none of the
 // edge-list code: like the normals-only builds, they are cheaper for lavapipe to create.
 #ifdef GLINT_TOKSVIG_NO_TILE_EDGES
@@ -145,6 +149,7 @@ void storeLevel(uint level, uvec2 p, vec4 mean) {
 // texel (the caller stores it); otherwise it is outside the chain, or it also takes a virtual texel from
 // beyond the tile and goes to the edge lists.
 bool isWholeTexel(uint level, uvec2 v, vec4 sum) {
+  if (kAllTilesInterior) return true;  // and no tile edges (kTileEdges is false for such maps)
   uvec2 grid = virtualSize2(level);
   if (level >= pc.levelCount || v.x >= grid.x || v.y >= grid.y) return false;
   uvec2 size = mipSize2(level);
@@ -244,7 +249,7 @@ layout(binding = 0) uniform usampler2D packedSource;
 
 // Decodes base texel p from its RGBA8 word (zero outside the image) and writes it as level 0.
 vec4 packedTexel(uint word, uvec2 p) {
-  if (!interiorTile && (p.x >= pc.width || p.y >= pc.height)) return vec4(0.0);
+  if (!(kAllTilesInterior || interiorTile) && (p.x >= pc.width || p.y >= pc.height)) return vec4(0.0);
   vec4 n = vec4(decodeNormal(unpackUnorm4x8(word)), 0.0);
   GLINT_STORE_AT(0, p, n)
   return n;
@@ -258,9 +263,10 @@ vec4 baseBlock(uvec2 at) {
   vec4 sum = vec4(0.0);
   [[dont_unroll]] for (uint half_ = 0u; half_ < 2u; ++half_) {
     uvec2 p = at + uvec2(0u, 2u * half_);
-    bool inside = interiorTile || p.x < pc.width;
-    uvec4 top = inside && (interiorTile || p.y < pc.height) ? texelFetch(packedSource, ivec2(p.x >> 2u, p.y), 0) : uvec4(0u);
-    uvec4 bottom = inside && (interiorTile || p.y + 1u < pc.height) ? texelFetch(packedSource, ivec2(p.x >> 2u, p.y + 1u), 0) : uvec4(0u);
+    const bool interior = kAllTilesInterior || interiorTile;
+    bool inside = interior || p.x < pc.width;
+    uvec4 top = inside && (interior || p.y < pc.height) ? texelFetch(packedSource, ivec2(p.x >> 2u, p.y), 0) : uvec4(0u);
+    uvec4 bottom = inside && (interior || p.y + 1u < pc.height) ? texelFetch(packedSource, ivec2(p.x >> 2u, p.y + 1u), 0) : uvec4(0u);
     vec4 left = vec4(0.0), right = vec4(0.0);
     [[dont_unroll]] for (uint k = 0u; k < 4u; ++k) {
       vec4 column = packedTexel(top[k], p + uvec2(k, 0u)) + packedTexel(bottom[k], p + uvec2(k, 1u));
@@ -275,7 +281,7 @@ vec4 baseBlock(uvec2 at) {
 #else
 // Decodes base texel p (zero outside the image) and writes it as level 0.
 vec4 baseTexel(uvec2 p) {
-  if (!interiorTile && (p.x >= pc.width || p.y >= pc.height)) return vec4(0.0);
+  if (!(kAllTilesInterior || interiorTile) && (p.x >= pc.width || p.y >= pc.height)) return vec4(0.0);
   vec4 n = decodeBase(ivec2(p));
   GLINT_STORE_AT(0, p, n)
   return n;
