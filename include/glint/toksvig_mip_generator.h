@@ -83,7 +83,9 @@ enum class RoughnessSource : uint32_t {
 // level with an fp32 copy of every level. On lavapipe the single pass takes about a third of the time
 // of the per-level path for host RGBA8 / RGB8 texels without a roughness map, which it reads four to a
 // fetch; other sources it reads a texel a fetch, about 15% slower (a 2048 x 2048 map, 2026-12-13:
-// examples/bench/README.md, "What changed, and what did not pay").
+// examples/bench/README.md, "What changed, and what did not pay"). A map whose sides are multiples of
+// 64 has no tile partly outside it, and its single pass skips the per-texel bounds tests, which lavapipe
+// would run for every texel: 3-9% of a 2048 x 2048 chain there (2026-12-21).
 enum class MipPath : uint32_t { singlePass, perLevel };
 
 struct ToksvigMipGeneratorDesc {
