@@ -600,8 +600,11 @@ Status ToksvigMipGenerator::State::createPipeline() {
   specialization.side = gpu::kToksvigMipTileSize / blockSide;
   specialization.levelCount = levels;
   specialization.tileEdges = hasTileEdges(desc.width, desc.height, levels);
-  specialization.allTilesInterior =
-      desc.width % gpu::kToksvigMipTileSize == 0 && desc.height % gpu::kToksvigMipTileSize == 0;
+  // Both sides multiples of the tile; the other two terms always hold then, and are what the shader's
+  // isWholeTexel takes for granted: no tile edges, and every tile level exists.
+  specialization.allTilesInterior = desc.width % gpu::kToksvigMipTileSize == 0 &&
+                                    desc.height % gpu::kToksvigMipTileSize == 0 && !specialization.tileEdges &&
+                                    levels > gpu::kToksvigMipTileLevels;
   const VkSpecializationMapEntry entries[] = {
       {0, offsetof(Specialization, decode), sizeof(uint32_t)},
       {1, offsetof(Specialization, roughness), sizeof(uint32_t)},

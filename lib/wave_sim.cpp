@@ -258,8 +258,8 @@ Result<Derived> checkDesc(const detail::ContextState& context, const WaveSimDesc
   // Automatic is one step per dispatch for now: on lavapipe the register strips are slower than it at 2
   // steps a dispatch and faster at 4 and 8 from 512^2 up (most at 8), but a WaveSim with them takes
   // 35-45 ms to create at 2 and 4 and about 110 ms at 8 (11-13 ms without), which an engine should
-  // choose to pay; the tiles
-  // run slowly there (see WaveSimDesc::substepsPerDispatch); no GPU has been measured.
+  // choose to pay; the tiles run slowly there (see WaveSimDesc::substepsPerDispatch); no GPU has been
+  // measured.
   if (derived.substeps == 0) derived.substeps = 1;
   if (derived.substeps > 1 && derived.blockedKernel == WaveBlockedKernel::registerStrips) {
     // A workgroup is one row of strips: one lavapipe subgroup (8 lanes) on a CPU device, where more

@@ -48,7 +48,7 @@ layout(constant_id = 5) const uint kLevelCount = kToksvigMipMaxLevels;
 layout(constant_id = 6) const bool kTileEdgesConstant = true;
 // Whether every tile lies wholly inside the image (both sides multiples of kToksvigMipTileSize, as most
 // maps' are): then no texel of the tile levels needs a bounds test or lies outside its level's grid,
-// and lavapipe, which runs both sides of every test, runs none of them (about 9% of a 2048^2 chain).
+// and lavapipe, which runs both sides of every test, runs none of them (3-9% of a 2048^2 chain).
 layout(constant_id = 7) const bool kAllTilesInterior = false;
 // The _no_edges builds (GLINT_TOKSVIG_NO_TILE_EDGES), for maps without tile edges, hold none of the
 // edge-list code: like the normals-only builds, they are cheaper for lavapipe to create.

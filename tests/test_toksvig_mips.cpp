@@ -210,9 +210,11 @@ TEST_CASE("the GPU chain matches the reference at odd and non-square sizes, on b
   test::GpuTest gpu;
   // The per-level path and the single pass at every size; the single pass's other block sides (its
   // default here is 8 texels an invocation) at the sizes with the most edges, tiles and levels.
-  const std::vector<Size> all = {Size{1, 1},   Size{7, 3},    Size{1, 9},   Size{9, 1},   Size{64, 64},
-                                 Size{65, 63}, Size{130, 67}, Size{200, 1}, Size{129, 257}};
-  const std::vector<Size> some = {Size{7, 3}, Size{65, 63}, Size{200, 1}, Size{129, 257}};
+  // 64 x 128 and 128 x 96: every tile inside the map (kAllTilesInterior), and only one side a multiple
+  // of the 64-texel tile.
+  const std::vector<Size> all = {Size{1, 1},   Size{7, 3},    Size{1, 9},   Size{9, 1},    Size{64, 64},  Size{64, 128},
+                                 Size{128, 96}, Size{65, 63}, Size{130, 67}, Size{200, 1}, Size{129, 257}};
+  const std::vector<Size> some = {Size{7, 3}, Size{64, 128}, Size{65, 63}, Size{200, 1}, Size{129, 257}};
   struct Variant {
     MipPath path;
     uint32_t blockSide;
@@ -265,7 +267,12 @@ TEST_CASE("the normals-only single pass matches the reference with and without t
   // code for sizes that have edges (7 x 3, 65 x 63, 129 x 257) and without it for those that have none
   // (1 x 1, 64 x 64, 256 x 128, and 192 x 320, whose 3 x 5 tiles make odd sizes above level 6: 1 x 2 at
   // level 7, whose texels take 3 x 2 and 3 x 3 tiles); packed host texels (RGBA8) and sampled ones (RGBA16F).
-  const Size sizes[] = {Size{1, 1}, Size{7, 3}, Size{64, 64}, Size{65, 63}, Size{129, 257}, Size{256, 128}, Size{192, 320}};
+  // Also every tile inside the map or not (kAllTilesInterior): 256 x 64 (one tile tall) and 192 x 320
+  // are; 128 x 32 and 32 x 128 (one side a multiple of 64, no tile edges, the rest of the tile outside),
+  // 128 x 96 and 96 x 128 (one side a multiple, with tile edges) and 32 x 32 are not.
+  const Size sizes[] = {Size{1, 1},    Size{7, 3},    Size{32, 32},  Size{64, 64},   Size{65, 63},
+                        Size{129, 257}, Size{256, 128}, Size{256, 64}, Size{128, 32}, Size{32, 128},
+                        Size{128, 96},  Size{96, 128},  Size{192, 320}};
   for (NormalEncoding encoding : {NormalEncoding::rgba8Unorm, NormalEncoding::rgba16Float})
     for (Size size : sizes) {
       INFO(toString(encoding) << ", " << size.width << " x " << size.height);
@@ -386,6 +393,16 @@ TEST_CASE("a roughness map is averaged with the normals, from the host or from a
     desc.roughness = RoughnessSource::host;
     desc.roughnessUnit = unit;
     runAndCompare(desc, test::encodeNormals(normals, desc.decoding.encoding), roughness);
+  }
+  {
+    // A map whose tiles all lie inside it (sides multiples of 64): the single pass without bounds tests.
+    const Size inside{128, 64};
+    std::vector<float> insideRoughness(size_t(inside.width) * inside.height);
+    for (size_t i = 0; i < insideRoughness.size(); ++i) insideRoughness[i] = 0.1f + 0.8f * float((i * 7919) % 97) / 96.0f;
+    ToksvigMipGeneratorDesc desc = hostDesc(inside.width, inside.height, NormalEncoding::rgba16Float, MipPath::singlePass);
+    desc.roughness = RoughnessSource::host;
+    runAndCompare(desc, test::encodeNormals(test::bumpyNormals(inside.width, inside.height, 22), desc.decoding.encoding),
+                  insideRoughness);
   }
 
   // One engine image holding both: normal x, y, z in RGB and perceptual roughness in A (channel 3).

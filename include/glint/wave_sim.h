@@ -85,7 +85,7 @@ enum class WaveBlockedKernel : uint32_t {
   // registers, loading it once with a halo of one cell more than the steps its build can take on each
   // side (builds of 2, 4 and 8 levels: the fewest that cover the limit). Made for CPU devices: on
   // lavapipe, from 512^2 up, in the fastest state of 2026-12-21, it runs at 2.1-3.0 times the bare
-  // stencil at 4 steps a dispatch and 2.9-3.8 at 8 (README, Performance; before the deeper builds left
+  // stencil at 4 steps a dispatch and 2.8-3.8 at 8 (README, Performance; before the deeper builds left
   // the landing and publish to their passes, 1.0-2.8 at 4 steps, and at 8 steps 1.5-2.7 in fast states
   // and 1.7-4.4 in slow ones); its
   // WaveSim creates in about 43 ms with 4 levels and 110 ms with 8 (Mesa's cache off). On a GPU its windows (several hundred floats an invocation) spill: for NAVI21
@@ -157,7 +157,7 @@ struct WaveSimDesc {
   // 2..8 (2..4 with the shared tiles): the blocked step (blockedKernel) advances the grid that many
   // steps a dispatch and writes it to a second pair of height images (two more R32F images, 8 bytes per
   // cell; the pair stateImages() names alternates). With the register strips on lavapipe, from 512^2
-  // up, that is 2.1-3.0 times the bare stencil's cells per second at 4 steps a dispatch and 2.9-3.8 at 8
+  // up, that is 2.1-3.0 times the bare stencil's cells per second at 4 steps a dispatch and 2.8-3.8 at 8
   // in the fastest state measured (glint-bench; the ratio moves with the machine's state), against
   // 1.2-1.5 for the one-step path. A strip dispatch costs about the same for any step count up to its
   // build's levels (2, 4 or 8), so those limits pay best, and 8 best of all for large grids, at about
