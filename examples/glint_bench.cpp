@@ -761,6 +761,8 @@ int main(int argc, char** argv) {
     for (uint32_t r = 0; r < runs; ++r)
       emptyMs.push_back(clock.around([](VkCommandBuffer) {}));
     const double timestampOverheadMs = median(emptyMs);
+    // An interval between two timestamps less the cost it carries of them (never below 0).
+    auto withoutStamps = [&](double ms) { return std::max(0.0, ms - timestampOverheadMs); };
 
     // The seed configuration on its own: the pond's simulation (128 x 128, rain, the boat, obstacles, two
     // steps and the publish per 60 Hz frame) without the pond drawn, kSeedBatch frames recorded back to
@@ -783,7 +785,7 @@ int main(int argc, char** argv) {
       };
       batch();  // warm-up: the first record clears the state and bakes the cell factors
       std::vector<double> perFrame;
-      for (uint32_t r = 0; r < runs; ++r) perFrame.push_back(std::max(0.0, batch() - timestampOverheadMs) / kSeedBatch);
+      for (uint32_t r = 0; r < runs; ++r) perFrame.push_back(withoutStamps(batch()) / kSeedBatch);
       seedMs = median(perFrame);
     }
     const double seedShare = frameTotal > 0 ? seedMs / frameTotal : 0;
@@ -892,8 +894,8 @@ int main(int argc, char** argv) {
       std::string publishes;
       for (const WaveRow& row : rows) {
         char pair[64];
-        std::snprintf(pair, sizeof pair, "%u^2: %.3f / %.3f", row.size, std::max(0.0, row.fullPublishMs - timestampOverheadMs),
-                      std::max(0.0, row.blockedPublishMs - timestampOverheadMs));
+        std::snprintf(pair, sizeof pair, "%u^2: %.3f / %.3f", row.size, withoutStamps(row.fullPublishMs),
+                      withoutStamps(row.blockedPublishMs));
         publishes += (publishes.empty() ? "" : ", ") + std::string(pair);
       }
       std::printf("  (the publish pass after a run's steps, outside the step columns, full / blocked ms, timestamp cost "
@@ -936,7 +938,7 @@ int main(int argc, char** argv) {
                   row.size, row.gpuSteps, row.cellsPerSecond(row.bareMsPerStep), row.cellsPerSecond(row.waveMsPerStep),
                   row.cellsPerSecond(row.waveFullMsPerStep), row.cellsPerSecond(row.cpuMsPerStep), row.ratio, row.fullRatio,
                   row.cellsPerSecond(row.blockedMsPerStep), row.blockedRatio, row.stripRows,
-                  std::max(0.0, row.fullPublishMs - timestampOverheadMs), std::max(0.0, row.blockedPublishMs - timestampOverheadMs),
+                  withoutStamps(row.fullPublishMs), withoutStamps(row.blockedPublishMs),
                   row.waveMsPerStep, (unsigned long long)row.waveBytes,
                   double(row.waveBytes) / (double(row.size) * row.size), i + 1 < rows.size() ? "," : "");
         }

@@ -495,7 +495,7 @@ struct WaveSim::State {
     bool dispatched = false;  // the disturbance pass ran (else the footprints, if any, are still to land)
   };
   Landing disturbances(VkCommandBuffer cmd, uint32_t slot, bool stateUploaded, bool mayDefer);
-  void runSteps(VkCommandBuffer cmd, uint32_t count, const Landing& landing, bool publishToo);
+  void runSteps(VkCommandBuffer cmd, uint32_t count, const Landing& landing);
   void publishSurface(VkCommandBuffer cmd);
   ImageState surfaceBefore() const { return frame == 0 ? ImageState{} : desc.publishedState; }
   void recordFrame(VkCommandBuffer cmd, uint32_t count, const WaveTimestamps* timestamps);
@@ -938,7 +938,7 @@ WaveSim::State::Landing WaveSim::State::disturbances(VkCommandBuffer cmd, uint32
   return landing;
 }
 
-void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing& landing, bool publishToo) {
+void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing& landing) {
   if (count == 0) return;
   const detail::VulkanFunctions& vk = context->vk;
   gpu::WaveStepConstants constants{};
@@ -961,16 +961,18 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
     // 4 + 3), since each dispatch pays for its halo.
     uint32_t dispatches = detail::divideRoundingUp(count, derived.substeps);
     uint32_t remaining = count;
-    // When the last dispatch publishes, every dispatch binds the surface for writing, so it is in GENERAL
-    // throughout, its earlier readers done. (A build that never publishes does not use the binding.)
-    if (publishToo) {
+    // When the last dispatch publishes (Derived::blockedFrame), every dispatch binds the surface for
+    // writing, so it is in GENERAL throughout, its earlier readers done. (A build that never publishes
+    // does not use the binding.)
+    const bool publishes = derived.blockedFrame;
+    if (publishes) {
       const VkImageMemoryBarrier2 toWrite = detail::imageBarrier(surfaceImage.image, surfaceBefore(), write);
       detail::pipelineBarrier(vk, cmd, std::span(&toWrite, 1));
     }
     for (uint32_t d = 0; d < dispatches; ++d) {
       const uint32_t n = detail::divideRoundingUp(remaining, dispatches - d);
       const bool firstDispatch = d == 0, lastDispatch = d + 1 == dispatches;
-      const bool publishNow = lastDispatch && publishToo;
+      const bool publishNow = lastDispatch && publishes;
       // Each dispatch reads what the previous one wrote and writes what it read.
       if (!firstDispatch) detail::computeToComputeBarrier(vk, cmd);
       constants.substeps = n;
@@ -989,7 +991,7 @@ void WaveSim::State::runSteps(VkCommandBuffer cmd, uint32_t count, const Landing
       current = (current & 2) ^ 2;
       remaining -= n;
     }
-    if (publishToo) {
+    if (publishes) {
       const VkImageMemoryBarrier2 toReaders = detail::imageBarrier(surfaceImage.image, write, desc.publishedState);
       detail::pipelineBarrier(vk, cmd, std::span(&toReaders, 1));
     }
@@ -1069,7 +1071,7 @@ void WaveSim::State::recordFrame(VkCommandBuffer cmd, uint32_t count, const Wave
   const bool inSteps = derived.blockedFrame && count > 0;
   const Landing landing = disturbances(cmd, slot, stateReplaced, inSteps);
   if (landing.dispatched && count > 0) detail::computeToComputeBarrier(vk, cmd);
-  runSteps(cmd, count, landing, inSteps);
+  runSteps(cmd, count, landing);
   stamp(1);
   if (!inSteps && (first || landing.dispatched || stateReplaced || count > 0)) publishSurface(cmd);
   stamp(2);
